@@ -84,10 +84,11 @@ def test_block_diagonal_repeated_blocks():
 def test_repeated_real_bound_invariant_under_commuting_scaling():
     # μ and the D,G bound are invariant under M -> S M S⁻¹ with S commuting with Δ.  A badly
     # scaled S (σ̄(M) decades above μ, as in the satellite's T11) used to stall the
-    # optimiser at its start, 24 % above the bound of the well-scaled matrix; and the bound
-    # must not depend on the warm-start option.  The repeated structure is a subset of the
-    # split one (every repeated real an independent scalar), so its bound is compared with
-    # the split bound too (within the optimiser's convergence on full T blocks).
+    # optimiser at its start, 24 % above the bound of the well-scaled matrix (2.3 % with
+    # L-BFGS-B on (log T, Ĝ) after normalisation; 6e-8 with the method of centers, which is
+    # affine invariant); and the bound must not depend on the warm-start option.  The
+    # repeated structure is a subset of the split one (every repeated real an independent
+    # scalar), so its bound is compared with the split bound too.
     from ifl_nb.mu.mussv import MussvOptions
 
     rng = np.random.default_rng(11)
@@ -103,6 +104,6 @@ def test_repeated_real_bound_invariant_under_commuting_scaling():
         _check_certificates(m[k], blk, rep[k], info, k)
     cold = mussv(m, blk, opts=MussvOptions(warm_start=False, lower=False))[0]
     for b in (rep[:, 0], cold[:, 0]):
-        np.testing.assert_allclose(b, ref, rtol=5e-2)
+        np.testing.assert_allclose(b, ref, rtol=1e-5)
     spl = mussv(m, split, opts=MussvOptions(lower=False))[0]
-    assert np.all(rep[:, 0] <= spl[:, 0] * 1.05)
+    assert np.all(rep[:, 0] <= spl[:, 0] * (1 + 1e-6))

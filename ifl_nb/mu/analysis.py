@@ -378,6 +378,7 @@ def robust_stability(
     extra_w, extra_b = [], []
 
     modes = {"up": replace(opts_grid, lower=False), "grid": opts_grid, "full": opts}
+    solved: dict[float, tuple] = {}  # warm starts of the single-frequency evaluations
 
     def at(w, mode="up"):
         # one frequency, warm started from the nearest grid point: the upper bound only
@@ -385,10 +386,18 @@ def robust_stability(
         # lower bound's peaks ("grid"), both at full accuracy at the refined peaks ("full")
         from .mussv import _mussv_stack
 
+        # nearest frequency already solved: a grid point or an earlier call (the peak
+        # search evaluates close frequencies in turn)
         k = int(np.argmin(np.abs(np.log(om) - np.log(w))))
+        start, dist = (info.warm[k] if info.warm else (None, None)), abs(np.log(om[k] / w))
+        for wv, st_w in solved.items():
+            if abs(np.log(wv / w)) < dist:
+                start, dist = st_w, abs(np.log(wv / w))
         with threadpool_limits(limits=1, user_api="blas"):
             m = ss_freqresp(a, b, c, d, [w])
-            res = _mussv_stack(st, m, modes[mode], info.warm[k] if info.warm else (None, None))
+            res = _mussv_stack(st, m, modes[mode], start)
+        if res["warm"]:
+            solved[w] = res["warm"][0]
         delta = st.unpad_delta(res["delta"])
         return res["bounds"], _Single(delta)
 

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import minimize
+from threadpoolctl import threadpool_limits
 
 from .structure import REAL, BlockStructure
 
@@ -371,6 +372,11 @@ def upper_bound(
     iw = int(np.argmin(vals))
     p = cands[iw].copy()
     warm = iw == 1
+    if not sc.simple:
+        # full D (and G) blocks: the method of centers on the (D, G) coordinates, in which
+        # the bound is quasiconvex; L-BFGS-B on (log T, Ĝ) stalled far above the optimum
+        # (satellite T11(0): 1.864 from the Perron start, optimum ≈ 0.2545)
+        return _upper_centers(sc, m, mn, scale, p, accuracy, warm)
     # Newton (scalar structures, n > NEWTON_MIN_N); L-BFGS-B on small problems, where it is
     # cheap and follows optima at infinity (growing G entries) more reliably
     use_newton = sc.simple and sc.n > NEWTON_MIN_N
@@ -386,9 +392,45 @@ def upper_bound(
     return _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton)
 
 
+#: first level of the method of centers above a warm start's value (relative)
+WARM_GAP = 0.05
+
+
+def _upper_centers(sc, m, mn, scale, p, accuracy, warm=False) -> UpperResult:
+    """:func:`upper_bound` for structures with full D or G blocks (method of centers)."""
+    from .centers import centers_dg, to_params
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        r = centers_dg(
+            sc.struct, mn, sc.tmat(p), sc.ghat(p) if sc.has_g else None,
+            use_g=sc.has_g, accuracy=accuracy, start_gap=WARM_GAP if warm else 0.5,
+        )
+    pn = to_params(sc, r.d, r.g)
+    # the certificate from (D, G) directly: the optimum can need cond(D) ~ 1e13 (satellite
+    # T11(0)), where the (T, Ĝ) route of _certify loses the digits (0.412 instead of 0.2530)
+    d, g = r.d, r.g * scale
+    beta2 = max(r.value, 0.0) * scale**2
+    for widen in (1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3):
+        b2 = beta2 * (1.0 + widen)
+        res, ok = check_lmi(m, d, g, b2)
+        # near-singular D blocks: also require the plain residual (no rounding allowance,
+        # relative to β²) to be ≤ CERT_TOL, widening the bound a little if needed
+        if ok and _plain_residual(m, d, g, b2) <= CERT_TOL:
+            return UpperResult(float(np.sqrt(b2)), d, g, pn, r.iterations, res, False)
+    return _certify(sc, m, mn, scale, pn, r.iterations)
+
+
+def _plain_residual(m, d, g, beta2) -> float:
+    """λmax of the diag(D)^{-1/2}-scaled LMI over β² (no rounding allowance)."""
+    s = 1.0 / np.sqrt(np.real(np.diag(d)))
+    ms = m * s[None, :]
+    gs = (g @ ms) * s[:, None]
+    lmi = ms.conj().T @ d @ ms + 1j * (gs - gs.conj().T) - beta2 * (d * s[:, None] * s[None, :])
+    return float(np.linalg.eigvalsh(0.5 * (lmi + lmi.conj().T))[-1]) / max(beta2, 1e-300)
+
+
 def _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton) -> UpperResult:
     """The optimisation of :func:`upper_bound` from the start ``p``, and its certificate."""
-    n = sc.n
     nit = 0
     if use_newton:
         # scalar D and G blocks: Newton's method on the smoothed objective
@@ -419,7 +461,12 @@ def _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton) -> UpperRe
             p, k = _stage(sc, p, mn, tr * max(abs(lam0), LAM_FLOOR), True, maxiter)
             nit += k
             lam0 = sc.objective(p, mn, 0.0, True)[2]
-    # exact value at the final point, then the certificate in original units
+    return _certify(sc, m, mn, scale, p, nit)
+
+
+def _certify(sc, m, mn, scale, p, nit) -> UpperResult:
+    """Exact bound at the parameters ``p`` and its LMI certificate in original units."""
+    n = sc.n
     f, _, _, _ = sc.fmatrix(p, mn, True)
     lam = np.linalg.eigvalsh(f)
     lmax = float(lam[-1])
