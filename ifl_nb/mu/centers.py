@@ -111,8 +111,10 @@ class _Layout:
         def pair(i, j):
             return pairs.setdefault((i, j), len(pairs))
 
-        for blist, pos, par, val in ((self.blocks, dpos, dpar, dval),
-                                     (self.gblocks, gpos, gpar, gval)):
+        for blist, pos, par, val in (
+            (self.blocks, dpos, dpar, dval),
+            (self.gblocks, gpos, gpar, gval),
+        ):
             is_d = blist is self.blocks
             for sl, basis, o in blist:
                 s0 = sl.start
@@ -124,11 +126,15 @@ class _Layout:
                         val.append(e[i, j])
                         if is_d:
                             self.tr[o + a] += e[i, j].real if i == j else 0.0
-                            terms = ((s0 + i, s0 + j, e[i, j], True),
-                                     (n + s0 + i, n + s0 + j, -e[i, j], False))
+                            terms = (
+                                (s0 + i, s0 + j, e[i, j], True),
+                                (n + s0 + i, n + s0 + j, -e[i, j], False),
+                            )
                         else:
-                            terms = ((s0 + i, n + s0 + j, -1j * e[i, j], False),
-                                     (n + s0 + i, s0 + j, 1j * e[i, j], False))
+                            terms = (
+                                (s0 + i, n + s0 + j, -1j * e[i, j], False),
+                                (n + s0 + i, s0 + j, 1j * e[i, j], False),
+                            )
                         for r, c, v, lam in terms:
                             rows.append(o + a)
                             cols.append(pair(r, c))
@@ -418,4 +424,3 @@ def to_params(sc, d: np.ndarray, g: np.ndarray) -> np.ndarray:
         p[off + r : off + r + m] = hb[il].real
         p[off + r + m : off + r * r] = hb[il].imag
     return p
-

@@ -402,8 +402,13 @@ def _upper_centers(sc, m, mn, scale, p, accuracy, warm=False) -> UpperResult:
 
     with threadpool_limits(limits=1, user_api="blas"):
         r = centers_dg(
-            sc.struct, mn, sc.tmat(p), sc.ghat(p) if sc.has_g else None,
-            use_g=sc.has_g, accuracy=accuracy, start_gap=WARM_GAP if warm else 0.5,
+            sc.struct,
+            mn,
+            sc.tmat(p),
+            sc.ghat(p) if sc.has_g else None,
+            use_g=sc.has_g,
+            accuracy=accuracy,
+            start_gap=WARM_GAP if warm else 0.5,
         )
     pn = to_params(sc, r.d, r.g)
     # the certificate from (D, G) directly: the optimum can need cond(D) ~ 1e13 (satellite

@@ -1,0 +1,94 @@
+"""The method of centers for full D/G blocks (ifl_nb.mu.centers)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ifl_nb.mu import mussv
+from ifl_nb.mu.centers import _amat, _Barrier, _Layout, _pencil_max, centers_dg
+from ifl_nb.mu.structure import parse_blk
+from ifl_nb.mu.upper import Scalings, check_lmi, upper_bound
+
+
+def test_barrier_derivatives_match_finite_differences():
+    rng = np.random.default_rng(0)
+    st = parse_blk([[-2, 0], [-1, 0], [2, 0], [1, 1], [-3, 0]])
+    n = st.n
+    m = (rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))) / np.sqrt(n)
+    lay = _Layout(st)
+    bar = _Barrier(lay, m, 10.0, 1.7)
+    x = lay.coords(np.eye(n, dtype=complex), np.zeros((n, n)))
+    x[lay.nd :] = 0.05 * rng.standard_normal(lay.ng)
+    x[: lay.nd] += 0.05 * rng.standard_normal(lay.nd)
+    d, g = lay.dg(x)
+    lam = 1.5 * _pencil_max(_amat(m, d, g), d)
+    grad, hess = bar.derivatives(x, lam)
+    h = 1e-6
+    eye = np.eye(lay.nx)
+    gfd = np.array([(bar.value(x + h * e, lam) - bar.value(x - h * e, lam)) / (2 * h) for e in eye])
+    hfd = np.array(
+        [
+            (bar.derivatives(x + h * e, lam)[0] - bar.derivatives(x - h * e, lam)[0]) / (2 * h)
+            for e in eye
+        ]
+    )
+    assert np.abs(grad - gfd).max() <= 1e-6 * np.abs(gfd).max()
+    assert np.abs(hess - hfd).max() <= 1e-6 * np.abs(hfd).max()
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_centers_agree_with_the_scalar_optimiser(seed):
+    # scalar blocks only: the (log t, ĝ) optimiser of upper.py (written separately) and the
+    # method of centers minimise the same generalised eigenvalue
+    rng = np.random.default_rng(seed)
+    blk = [[-1, 0]] * 4 + [[1, 0]] * 2 + [[2, 2]]
+    st = parse_blk(blk)
+    n = st.n
+    m = rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))
+    sc = Scalings(st)
+    ref = upper_bound(sc, st.pad(m)).bound
+    r = centers_dg(st, st.pad(m), np.eye(n))
+    beta = np.sqrt(r.value)
+    assert check_lmi(st.pad(m), r.d, r.g, r.value * (1 + 1e-9))[1]
+    np.testing.assert_allclose(beta, ref, rtol=1e-5)
+
+
+def test_repeated_complex_block_gives_the_spectral_radius():
+    # δ I (complex, repeated): μ = ρ(M), reached by D scaling with a full D block
+    rng = np.random.default_rng(4)
+    m = rng.standard_normal((5, 5)) + 1j * rng.standard_normal((5, 5))
+    bnd, info = mussv(m, [[5, 0]])
+    rho = np.abs(np.linalg.eigvals(m)).max()
+    np.testing.assert_allclose(bnd[0], rho, rtol=1e-5)
+    assert bnd[0] >= bnd[1]
+
+
+@pytest.mark.slow
+def test_satellite_zero_frequency_bounds_meet():
+    # the satellite's T11(0), one real δ per parameter (23 blocks, 15 of them repeated, 45
+    # channels): σ̄(T11(0)) ≈ 2100 against μ ≈ 0.25.  L-BFGS-B on (log T, Ĝ) stopped at
+    # 1.864 from the Perron start; the method of centers must close the gap to the
+    # certified lower bound (measured: 0.2546 against 0.2523)
+    from ifl_nb.examples import data_path
+    from ifl_nb.examples import lifting_body as lb
+    from ifl_nb.examples import satellite_rw as sr
+    from ifl_nb.ifl import uncertainty_model
+    from ifl_nb.inp import read_inp
+    from ifl_nb.vehicle import vehicle_model
+
+    inp = read_inp(data_path("Satellite_RW.Inp"))
+    veh = inp.vehicle(sr.VEHICLE_TITLE)
+    nominal = vehicle_model(inp, sr.VEHICLE_TITLE)
+    unc = uncertainty_model(inp, sr.VEHICLE_TITLE)
+    ctrl = sr.design_controller(nominal, sr.inertia_matrix(veh), bandwidth=0.3, zeta=0.7)
+    closed = sr.analysis_model(ctrl.close(unc))
+    t11, _ = sr.remove_slow_modes(closed[unc.pair_names, unc.pair_names])
+    blk = lb.block_structure(unc, list(range(unc.n_pairs)), "parameters")
+    a, b, c, d = (np.asarray(x, float) for x in (t11.A, t11.B, t11.C, t11.D))
+    m0 = d - c @ np.linalg.solve(a, b)
+    assert np.linalg.norm(m0, 2) > 1e3
+    bnd, info = mussv(m0, blk)
+    assert not info.fallback[0]
+    assert bnd[1] > 0
+    assert bnd[1] <= bnd[0] <= 1.02 * bnd[1]
