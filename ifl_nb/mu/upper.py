@@ -18,6 +18,11 @@ all eigenvalues, with analytic gradients from the eigenvectors) and L-BFGS-B, in
 decreasing smoothing.  The last stage value is the exact ``λmax(F)``.  Scalar blocks have a
 scalar ``T`` entry (one ``log t``); repeated scalar blocks have a full ``T`` (lower
 triangular, positive diagonal) and repeated real blocks a full Hermitian ``Ĝ``.
+
+Structures with full D or G blocks (repeated scalars) are solved instead by the method of
+centers of :mod:`ifl_nb.mu.centers` on the (D, G) coordinates themselves, in which the
+generalised eigenvalue is quasiconvex; the (T, Ĝ) parameters are still returned (warm start
+of the next frequency) and the certificate is checked on (D, G) directly.
 """
 
 from __future__ import annotations
