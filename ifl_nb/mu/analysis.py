@@ -368,6 +368,8 @@ def robust_stability(
         opts_grid = replace(opts, accuracy=float(grid_accuracy))
     bnd, info = mussv(sys, blk, omega=om, opts=opts_grid)
     a, b, c, d = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
+    if opts.upper and any(bk.full_scaling for bk in st.blocks):
+        _continue_from_zero(st, (a, b, c, d), om, bnd, info, replace(opts_grid, lower=False))
 
     # peak bookkeeping: best upper (ω, value) and best lower (ω, value, Δ)
     iu = int(np.nanargmax(bnd[:, 0]))
@@ -557,6 +559,42 @@ def robust_stability(
         bounds=b_all,
         info=info,
     )
+
+
+def _continue_from_zero(st, abcd, om, bnd, info, opts) -> None:
+    """Second pass of the upper bound over the grid, warm started from ω = 0 (in place).
+
+    For full D/G blocks a cold start can end far above the optimum where a neighbour's
+    solution does not (measured on the satellite's T11: 1.69 from the Perron start at
+    0.01 rad/s, 0.2532 continued from ω = 0, where the cold start works, 0.2546).  The
+    grid is re-solved in ascending order from the ω = 0 solution and every frequency keeps
+    the smaller of its two certified bounds.
+    """
+    from .mussv import _mussv_stack
+
+    a, b, c, d = abcd
+    if a.shape[0] == 0 or om[0] <= 0:
+        return
+    try:
+        m0 = d - c @ np.linalg.solve(a, b)
+    except np.linalg.LinAlgError:
+        return
+    if not np.all(np.isfinite(m0)):
+        return
+    with threadpool_limits(limits=1, user_api="blas"):
+        r0 = _mussv_stack(st, m0[None].astype(complex), opts)
+        res = _mussv_stack(st, ss_freqresp(a, b, c, d, om), opts, (r0["warm"][0][0], None))
+    better = np.nonzero(res["bounds"][:, 0] < bnd[:, 0])[0]
+    for i in better:
+        bnd[i, 0] = info.bounds[i, 0] = res["bounds"][i, 0]
+        info.dl[i] = st.left(res["d"][i])
+        info.dr[i] = st.right(res["d"][i])
+        info.g[i] = st.g_orig(res["g"][i])
+        info.lmi_residual[i] = res["lmi"][i]
+        info.fallback[i] = res["fallback"][i]
+        info.upper_iterations[i] += res["uit"][i]
+        if info.warm:
+            info.warm[i] = (res["warm"][i][0], info.warm[i][1])
 
 
 def info_stack(sys, om):

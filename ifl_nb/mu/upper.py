@@ -399,6 +399,10 @@ def upper_bound(
 
 #: first level of the method of centers above a warm start's value (relative)
 WARM_GAP = 0.05
+#: tightest stopping accuracy of the method of centers (relative, β²): its bound is
+#: certified either way; on the satellite's T11(0) 1e-3 gave 0.25462 and 1e-7 0.2546, at
+#: twice the Newton steps
+CENTERS_ACCURACY = 1e-4
 
 
 def _upper_centers(sc, m, mn, scale, p, accuracy, warm=False) -> UpperResult:
@@ -412,7 +416,7 @@ def _upper_centers(sc, m, mn, scale, p, accuracy, warm=False) -> UpperResult:
             sc.tmat(p),
             sc.ghat(p) if sc.has_g else None,
             use_g=sc.has_g,
-            accuracy=accuracy,
+            accuracy=max(accuracy, CENTERS_ACCURACY),
             start_gap=WARM_GAP if warm else 0.5,
         )
     pn = to_params(sc, r.d, r.g)
