@@ -323,6 +323,8 @@ def test_satellite_analyse_end_to_end(tmp_path):
         s["mu_real_upper"] >= s["mu_real_lower"] and s["mu_complex_upper"] >= s["mu_complex_lower"]
     )
     assert a.nominally_stable and a.momentum_poles.size == 3
+    # real μ < 1 proven by the upper bound (the seed's Figure 7.5; measured 0.31 on this grid)
+    assert s["mu_real_upper"] < 1.0
     assert np.all(np.abs(a.momentum_poles) < 2e-3)
     paths = save_figures(sr.figures(a), tmp_path)
     assert len(paths) == 4 and all(p.stat().st_size > 5000 for p in paths)

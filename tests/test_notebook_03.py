@@ -46,6 +46,11 @@ def test_notebook_03_mu_bounds_and_manoeuvre(nb03):
     assert res["mu_real_upper"] >= res["mu_real_lower"] - 1e-9
     assert res["mu_complex_upper"] >= res["mu_complex_lower"] - 1e-9
     assert res["mu_complex_upper"] >= res["mu_real_lower"] - 1e-6
+    # the seed's conclusion for this example (its Figure 7.5): complex μ > 1 (too conservative)
+    # while real μ < 1.  With one δ per parameter the real-μ upper bound must prove it (it
+    # stalled at 1.43-1.69 before the method of centers; measured now 0.291)
+    assert res["mu_complex_upper"] > 1.0
+    assert res["mu_real_upper"] < 1.0
     # the 20 deg command is reached in every axis (PD: small gyroscopic offset only)
     np.testing.assert_allclose(res["final_attitude_deg"], 20.0, rtol=1e-2)
     # equal bandwidth in every axis: the rigid crossovers agree within 10 %
