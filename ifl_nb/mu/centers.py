@@ -181,6 +181,22 @@ class _Layout:
         return x
 
 
+def _floor_blocks(lay: _Layout, d: np.ndarray) -> np.ndarray:
+    """Hermitian D with each block's eigenvalues floored at 1e-12 of its largest.
+
+    The optimum can need cond(D̃) ~ 1e13 (satellite T11), and ``T0ᴴ D̃ T0`` then loses
+    positive definiteness to rounding; the returned D is always positive definite and the
+    certificate is checked on it.
+    """
+    d = 0.5 * (d + d.conj().T)
+    for sl, _basis, _o in lay.blocks:
+        w, v = np.linalg.eigh(d[sl, sl])
+        floor = 1e-12 * max(w[-1], 1e-300)
+        if w[0] < floor:
+            d[sl, sl] = (v * np.maximum(w, floor)) @ v.conj().T
+    return d
+
+
 def _pencil_max(a: np.ndarray, d: np.ndarray) -> float:
     return float(sla.eigh(a, d, eigvals_only=True)[-1])
 
@@ -375,9 +391,9 @@ def centers_dg(
         lam = val + theta * gap
     val, x = best
     d, g = lay.dg(x)
-    d = t0.conj().T @ d @ t0
+    d = _floor_blocks(lay, t0.conj().T @ d @ t0)
     g = t0.conj().T @ g @ t0
-    return CentersResult(0.5 * (d + d.conj().T), 0.5 * (g + g.conj().T), val, nit, hist)
+    return CentersResult(d, 0.5 * (g + g.conj().T), val, nit, hist)
 
 
 def to_params(sc, d: np.ndarray, g: np.ndarray) -> np.ndarray:
