@@ -19,21 +19,9 @@ from threadpoolctl import threadpool_limits
 
 
 def satellite_t11_zero():
-    from ifl_nb.examples import data_path
-    from ifl_nb.examples import lifting_body as lb
     from ifl_nb.examples import satellite_rw as sr
-    from ifl_nb.ifl import uncertainty_model
-    from ifl_nb.inp import read_inp
-    from ifl_nb.vehicle import vehicle_model
 
-    inp = read_inp(data_path("Satellite_RW.Inp"))
-    veh = inp.vehicle(sr.VEHICLE_TITLE)
-    nominal = vehicle_model(inp, sr.VEHICLE_TITLE)
-    unc = uncertainty_model(inp, sr.VEHICLE_TITLE)
-    ctrl = sr.design_controller(nominal, sr.inertia_matrix(veh), bandwidth=0.3, zeta=0.7)
-    closed = sr.analysis_model(ctrl.close(unc))
-    t11, _ = sr.remove_slow_modes(closed[unc.pair_names, unc.pair_names])
-    blk = lb.block_structure(unc, list(range(unc.n_pairs)), "parameters")
+    t11, blk = sr.mu_problem()
     a, b, c, d = (np.asarray(x, float) for x in (t11.A, t11.B, t11.C, t11.D))
     return d - c @ np.linalg.solve(a, b), np.asarray(blk)
 

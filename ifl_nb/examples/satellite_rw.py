@@ -214,6 +214,27 @@ def remove_slow_modes(sys: ct.StateSpace, below: float = 5e-3) -> tuple[ct.State
     return red, removed
 
 
+def mu_problem(
+    path: str | Path | None = None,
+    *,
+    bandwidth: float = 0.3,
+    zeta: float = 0.7,
+    structure: str = "parameters",
+) -> tuple[ct.StateSpace, np.ndarray]:
+    """T11 (wheel-momentum modes removed) and its block structure, as :func:`analyse`
+    builds them: the μ problem of the example on its own."""
+    from ifl_nb.examples.lifting_body import block_structure
+
+    models = load(path)
+    unc = models.uncertain
+    ctrl = design_controller(
+        models.nominal, inertia_matrix(models.vehicle), bandwidth=bandwidth, zeta=zeta
+    )
+    closed = analysis_model(ctrl.close(unc))
+    t11, _removed = remove_slow_modes(closed[unc.pair_names, unc.pair_names])
+    return t11, block_structure(unc, list(range(unc.n_pairs)), structure)
+
+
 def mu_grid(
     poles: np.ndarray,
     n: int = 12,

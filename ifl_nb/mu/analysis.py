@@ -368,8 +368,22 @@ def robust_stability(
         opts_grid = replace(opts, accuracy=float(grid_accuracy))
     bnd, info = mussv(sys, blk, omega=om, opts=opts_grid)
     a, b, c, d = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
-    if opts.upper and any(bk.full_scaling for bk in st.blocks):
-        _continue_from_zero(st, (a, b, c, d), om, bnd, info, replace(opts_grid, lower=False))
+    # zero frequency belongs to the axis too: for a nominally stable loop T11(0) =
+    # D - C A⁻¹ B (used below, and first as the start of the continuation pass)
+    m0 = None
+    if a.shape[0] > 0:
+        try:
+            m0 = d - c @ np.linalg.solve(a, b)
+        except np.linalg.LinAlgError:
+            m0 = None
+        if m0 is not None and not np.all(np.isfinite(m0)):
+            m0 = None
+    warm0 = info.warm[0] if info.warm else (None, None)
+    if m0 is not None and om[0] > 0 and opts.upper and any(bk.full_scaling for bk in st.blocks):
+        p0 = _continue_from_zero(
+            st, (a, b, c, d), m0, om, bnd, info, replace(opts_grid, lower=False)
+        )
+        warm0 = (p0, warm0[1])
 
     # peak bookkeeping: best upper (ω, value) and best lower (ω, value, Δ)
     iu = int(np.nanargmax(bnd[:, 0]))
@@ -499,24 +513,13 @@ def robust_stability(
                         val = 1.0 / block_norms(st, st_pad_delta(st, delta)).max()
                         if val > lo_v * (1 + 1e-12):
                             lo_w, lo_v, lo_delta = w, val, delta
-    # zero frequency belongs to the axis too: for a nominally stable loop T11(0) =
-    # D - C A⁻¹ B; both certified bounds there (every structure), and for real blocks a
-    # real pole crossing through s = 0 searched on the vertex rays of T11(0)
-    m0 = None
-    if a.shape[0] > 0:
-        try:
-            m0 = d - c @ np.linalg.solve(a, b)
-        except np.linalg.LinAlgError:
-            m0 = None
-        if m0 is not None and not np.all(np.isfinite(m0)):
-            m0 = None
+    # ω = 0: both certified bounds (every structure), and for real blocks a real pole
+    # crossing through s = 0 searched on the vertex rays of T11(0)
     if m0 is not None and om[0] > 0:
         from .mussv import _mussv_stack
 
         with threadpool_limits(limits=1, user_api="blas"):
-            res0 = _mussv_stack(
-                st, m0[None].astype(complex), opts, info.warm[0] if info.warm else (None, None)
-            )
+            res0 = _mussv_stack(st, m0[None].astype(complex), opts, warm0)
         b0 = res0["bounds"][0]
         extra_w.append(0.0)
         extra_b.append(b0)
@@ -561,26 +564,19 @@ def robust_stability(
     )
 
 
-def _continue_from_zero(st, abcd, om, bnd, info, opts) -> None:
+def _continue_from_zero(st, abcd, m0, om, bnd, info, opts) -> np.ndarray:
     """Second pass of the upper bound over the grid, warm started from ω = 0 (in place).
 
     For full D/G blocks a cold start can end far above the optimum where a neighbour's
     solution does not (measured on the satellite's T11: 1.69 from the Perron start at
     0.01 rad/s, 0.2532 continued from ω = 0, where the cold start works, 0.2546).  The
     grid is re-solved in ascending order from the ω = 0 solution and every frequency keeps
-    the smaller of its two certified bounds.
+    the smaller of its two certified bounds.  Returns the upper-bound parameters of the
+    ω = 0 solution (the start of the full-accuracy evaluation there).
     """
     from .mussv import _mussv_stack
 
     a, b, c, d = abcd
-    if a.shape[0] == 0 or om[0] <= 0:
-        return
-    try:
-        m0 = d - c @ np.linalg.solve(a, b)
-    except np.linalg.LinAlgError:
-        return
-    if not np.all(np.isfinite(m0)):
-        return
     with threadpool_limits(limits=1, user_api="blas"):
         r0 = _mussv_stack(st, m0[None].astype(complex), opts)
         res = _mussv_stack(st, ss_freqresp(a, b, c, d, om), opts, (r0["warm"][0][0], None))
@@ -595,6 +591,7 @@ def _continue_from_zero(st, abcd, om, bnd, info, opts) -> None:
         info.upper_iterations[i] += res["uit"][i]
         if info.warm:
             info.warm[i] = (res["warm"][i][0], info.warm[i][1])
+    return r0["warm"][0][0]
 
 
 def info_stack(sys, om):
