@@ -53,6 +53,8 @@ class RobustStabilityResult:
         μ upper and lower bounds on ``omega`` (for plotting).
     info : MussvInfo
         Certificates on the grid.
+    branch : BranchSummary or None
+        What the branch and bound on the real blocks proved (``bnb_gap`` given), else None.
     """
 
     mu_upper: float
@@ -68,6 +70,36 @@ class RobustStabilityResult:
     omega: np.ndarray
     bounds: np.ndarray
     info: MussvInfo = field(repr=False)
+    branch: BranchSummary | None = None
+
+
+@dataclass
+class BranchSummary:
+    """Branch and bound of :func:`robust_stability` (see :mod:`ifl_nb.mu.branch`).
+
+    Attributes
+    ----------
+    beta : float
+        The peak bound proven: μ < beta at every frequency evaluated (grid, refinement
+        points, ω = 0).
+    target : float
+        The bound aimed at, ``mu_lower / (1 - bnb_gap)``.
+    reached : bool
+        True when ``beta == target`` (within the ladder's first rung).
+    omega : ndarray
+        Frequencies (rad/s) whose D,G bound was replaced by a branch-and-bound bound.
+    values : ndarray
+        The bound proven at each of them.
+    nodes : int
+        Boxes examined in all (every one a D,G evaluation).
+    """
+
+    beta: float
+    target: float
+    reached: bool
+    omega: np.ndarray
+    values: np.ndarray
+    nodes: int
 
 
 @dataclass
@@ -321,6 +353,8 @@ def robust_stability(
     npeaks: int = 2,
     ndirs: int = 12,
     grid_accuracy: float | None = 1e-3,
+    bnb_gap: float | None = None,
+    bnb_nodes: int = 2000,
 ) -> RobustStabilityResult:
     """Robust stability of the closed loop T11 against the normalised Δ.
 
@@ -348,12 +382,26 @@ def robust_stability(
         target only makes it less tight (by about this relative amount in β², e.g.
         ≤ 0.05 % in μ at 1e-3 on a 61-real-block problem), at half the cost.  None: use
         ``opts.accuracy`` everywhere.
+    bnb_gap : float, optional
+        Structures with real blocks: tighten the peak of the upper bound by branch and bound
+        on the real blocks (:func:`ifl_nb.mu.branch.prove_upper`) towards
+        ``mu_lower / (1 - bnb_gap)``: every evaluated frequency whose D,G bound is above the
+        target is proven below it, the target rising along a ladder of 8 steps up to the
+        D,G peak when a frequency's proof exceeds ``bnb_nodes`` boxes.  The D,G bound of
+        real μ can lie well above it with many real parameters and lightly damped modes
+        (random modal problems: gaps of 7 % with 4 parameters, 16-30 % with 16-61).  The
+        cost grows quickly with the number of real blocks: seconds up to ~30 blocks, tens
+        of seconds per frequency and per rung at 61.  None (default): no branch and bound.
+    bnb_nodes : int
+        Box budget of each frequency's proof.
 
     Returns
     -------
     RobustStabilityResult
     """
     _check_ss(sys, "robust_stability")
+    if bnb_gap is not None and not 0 < bnb_gap < 1:
+        raise ValueError(f"robust_stability: bnb_gap must be in (0, 1), got {bnb_gap}")
     blk = np.asarray(blk)
     st = parse_blk(blk)
     if sys.noutputs != st.m_rows or sys.ninputs != st.m_cols:
@@ -531,6 +579,20 @@ def robust_stability(
         val0, delta0 = zero_frequency_lower(st, m0, seed=opts.seed)
         if delta0 is not None and val0 > lo_v * (1 + 1e-12):
             lo_w, lo_v, lo_delta = 0.0, float(val0), st.unpad_delta(delta0)
+    if extra_w:
+        om_all = np.concatenate([om, extra_w])
+        b_all = np.vstack([bnd, np.array(extra_b)])
+        order = np.argsort(om_all)
+        om_all, b_all = om_all[order], b_all[order]
+    else:
+        om_all, b_all = om, bnd.copy()
+    branch = None
+    if bnb_gap is not None and opts.upper and lo_v > 0:
+        if any(bk.kind == REAL for bk in st.blocks):
+            branch = _branch_peak(st, (a, b, c, d), m0, om_all, b_all, lo_v, bnb_gap, bnb_nodes)
+            if branch is not None:
+                iu = int(np.nanargmax(b_all[:, 0]))
+                up_w, up_v = float(om_all[iu]), float(b_all[iu, 0])
     # keep the bounds consistent: the peak of the upper bound is at least the best lower
     up_v = max(up_v, lo_v)
     if lo_delta is not None:
@@ -539,13 +601,6 @@ def robust_stability(
         blocks = _blocks_orig(st, lo_delta)
     else:
         pole, blocks = complex(np.nan, np.nan), None
-    if extra_w:
-        om_all = np.concatenate([om, extra_w])
-        b_all = np.vstack([bnd, np.array(extra_b)])
-        order = np.argsort(om_all)
-        om_all, b_all = om_all[order], b_all[order]
-    else:
-        om_all, b_all = om, bnd
     stable = True if up_v < 1 else (False if lo_v >= 1 else None)
     return RobustStabilityResult(
         mu_upper=float(up_v),
@@ -561,6 +616,58 @@ def robust_stability(
         omega=om_all,
         bounds=b_all,
         info=info,
+        branch=branch,
+    )
+
+
+def _branch_peak(st, abcd, m0, om_all, b_all, lo_v, gap, max_nodes, steps: int = 8):
+    """Lower the peak of ``b_all[:, 0]`` (in place) by branch and bound; see ``bnb_gap``.
+
+    Frequencies are proven in decreasing order of their D,G bound at the current target
+    ``T``; when one fails (budget), ``T`` moves one rung up the geometric ladder from
+    ``lo_v / (1 - gap)`` to the D,G peak (frequencies proven before stay proven: their μ is
+    below the old, smaller T).
+    """
+    from .branch import prove_upper
+
+    top = float(np.nanmax(b_all[:, 0]))
+    target = lo_v / (1.0 - gap)
+    if top <= target:
+        return None
+    ladder = target * (top / target) ** (np.arange(steps + 1) / steps)
+    rung = 0
+    proven: dict[int, float] = {}
+    nodes = 0
+    a, b, c, d = abcd
+    with threadpool_limits(limits=1, user_api="blas"):
+        for i in np.argsort(-b_all[:, 0]):
+            if b_all[i, 0] <= ladder[rung] or rung == steps:
+                break
+            w = float(om_all[i])
+            if w == 0.0:
+                if m0 is None:
+                    break
+                m = m0.astype(complex)
+            else:
+                m = ss_freqresp(a, b, c, d, [w])[0]
+            mp = st.pad(m)
+            while rung < steps and b_all[i, 0] > ladder[rung]:
+                res = prove_upper(st, mp, float(ladder[rung]), max_nodes=max_nodes)
+                nodes += res.nodes
+                if res.proven:
+                    proven[int(i)] = float(ladder[rung])
+                    break
+                rung += 1
+    idx = np.array(sorted(proven), int)
+    for i in idx:
+        b_all[i, 0] = min(b_all[i, 0], proven[i])
+    return BranchSummary(
+        beta=float(np.nanmax(b_all[:, 0])),
+        target=float(target),
+        reached=rung == 0,
+        omega=om_all[idx].copy(),
+        values=b_all[idx, 0].copy(),
+        nodes=int(nodes),
     )
 
 

@@ -336,6 +336,7 @@ def upper_bound(
     maxiter: int = 200,
     accuracy: float = 1e-7,
     taus=None,
+    newton: bool | None = None,
 ) -> UpperResult:
     """D,G upper bound of μ for one padded square matrix.
 
@@ -354,6 +355,9 @@ def upper_bound(
     taus : sequence of float, optional
         Relative smoothing levels of the log-sum-exp maximum eigenvalue (default: decades
         from 1e-2 down to ``accuracy``).
+    newton : bool, optional
+        Scalar structures: Newton's method (True) or L-BFGS-B (False); default Newton for
+        padded sizes above ``NEWTON_MIN_N``.
     """
     if taus is None:
         taus = tuple(10.0 ** -np.arange(2, max(2, int(round(-np.log10(accuracy)))) + 1))
@@ -384,7 +388,7 @@ def upper_bound(
         return _upper_centers(sc, m, mn, scale, p, accuracy, warm)
     # Newton (scalar structures, n > NEWTON_MIN_N); L-BFGS-B on small problems, where it is
     # cheap and follows optima at infinity (growing G entries) more reliably
-    use_newton = sc.simple and sc.n > NEWTON_MIN_N
+    use_newton = sc.simple and (sc.n > NEWTON_MIN_N if newton is None else newton)
     if warm and not use_newton and sc.has_g:
         # small problems: solve from the neighbour's optimum AND from the Perron start and
         # keep the better (cheap here; a warm start alone can leave L-BFGS-B at a stall

@@ -1,0 +1,227 @@
+"""Branch and bound on the real blocks: upper bounds of real and mixed μ below the D,G bound.
+
+The D,G bound is continuous in ``M``; real μ is not, and with lightly damped modes the D,G
+bound can lie far above it (a 4-parameter random modal problem: 0.474 against an exact
+0.439 at the peak; 0.775 against 0.346 at a single frequency of an 8-parameter one).  The
+bound is tightened by splitting the box of the real block values.
+
+For a box of the real blocks with centre ``C`` and half-widths ``R`` (complex blocks keep
+their whole ball, radius ``1/β``) every Δ of the box is ``C + R Δ'`` with Δ' in the unit
+structured ball, and
+
+    det(I - M Δ) = det(I - M C) · det(I - M' Δ'),        M' = (I - M C)⁻¹ M R,
+
+so the box holds no destabilising Δ when ``I - M C`` is regular and the D,G bound of ``M'``
+is below 1.  :func:`prove_upper` splits the boxes that fail (halving the real block whose
+radius the bound is most sensitive to) until every leaf is certified — then ``μ(M) < β`` —
+or a node budget is spent.  Each leaf keeps its ``(D, G)``: :func:`check_leaf` re-verifies
+it independently.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .structure import REAL, BlockStructure
+from .upper import Scalings, check_lmi, upper_bound
+
+#: a leaf is accepted when its D,G value is at most 1 - LEAF_MARGIN (room for the rounding
+#: of forming M' = (I - M C)⁻¹ M R)
+LEAF_MARGIN = 1e-7
+#: condition number of I - M C above which a box is split rather than certified
+COND_MAX = 1e8
+
+
+@dataclass
+class Leaf:
+    """One certified box of the real block values (in the units of Δ itself).
+
+    Attributes
+    ----------
+    centre, radius : ndarray, shape (nreal,)
+        Centre and half-width of each real block's interval, in ``blk`` order of the real
+        blocks.
+    d, g : ndarray, shape (n, n)
+        Scalings with ``M'ᴴ D M' + j(G M' - M'ᴴ G) - D ≼ 0`` for the box's ``M'``.
+    """
+
+    centre: np.ndarray
+    radius: np.ndarray
+    d: np.ndarray
+    g: np.ndarray
+
+
+@dataclass
+class BranchResult:
+    """Result of :func:`prove_upper`.
+
+    Attributes
+    ----------
+    proven : bool
+        True when every box is certified: ``μ(M) < beta``.
+    beta : float
+        The bound that was tested.
+    reason : str
+        ``"proven"``, ``"budget"`` (node budget spent) or ``"singular"`` (a box centre
+        makes ``I - M C`` singular: that C is a destabilising real Δ with max block
+        norm ≤ 1/beta, so μ(M) ≥ beta).
+    nodes : int
+        Boxes examined.
+    solves : int
+        D,G optimisations run (the other boxes were certified by their parent's scalings).
+    leaves : list of Leaf
+        The certified boxes (all of them when ``proven``).
+    """
+
+    proven: bool
+    beta: float
+    reason: str
+    nodes: int
+    solves: int
+    leaves: list = field(default_factory=list, repr=False)
+
+
+def _real_blocks(st: BlockStructure):
+    return [b for b in st.blocks if b.kind == REAL]
+
+
+def _box_matrices(st: BlockStructure, m: np.ndarray, beta: float, centre, radius):
+    """``(I - M C)``, ``(I - M C)⁻¹ M`` and the diagonal of R for one box (padded M)."""
+    n = st.n
+    cdiag = np.zeros(n)
+    rdiag = np.full(n, 1.0 / beta)
+    for k, b in enumerate(_real_blocks(st)):
+        cdiag[b.sl] = centre[k]
+        rdiag[b.sl] = radius[k]
+    a = np.eye(n) - m * cdiag[None, :]
+    return a, np.linalg.solve(a, m), rdiag
+
+
+def check_leaf(st: BlockStructure, m: np.ndarray, beta: float, leaf: Leaf) -> bool:
+    """Independent check of one leaf's certificate (padded ``M``).
+
+    Rebuilds ``M'`` for the box and checks the D,G inequality at level 1 with
+    :func:`ifl_nb.mu.upper.check_lmi`, and that ``I - M C`` is well conditioned.
+    """
+    a, n_mat, rdiag = _box_matrices(st, m, beta, leaf.centre, leaf.radius)
+    if np.linalg.cond(a) > COND_MAX:
+        return False
+    _, ok = check_lmi(n_mat * rdiag[None, :], leaf.d, leaf.g, 1.0)
+    return bool(ok)
+
+
+def _sensitivity(st, n_mat, rdiag, d, g, nreal):
+    """d λmax / d log r_k of the D,G value for fixed (D, G), one entry per real block.
+
+    With ``M' = N R`` and the top generalised eigenvector ``v`` of
+    ``(M'ᴴ D M' + j(G M' - M'ᴴ G), D)``:
+    ``∂λ/∂r_k = 2 Re(vᴴ E_k Nᴴ D M' v) - 2 Im(vᴴ G N E_k v)``, ``E_k`` the block's columns.
+    """
+    import scipy.linalg as sla
+
+    mp = n_mat * rdiag[None, :]
+    h = mp.conj().T @ d @ mp + 1j * (g @ mp - mp.conj().T @ g.conj().T)
+    h = 0.5 * (h + h.conj().T)
+    try:
+        _, v = sla.eigh(h, d, subset_by_index=[h.shape[0] - 1, h.shape[0] - 1])
+    except (np.linalg.LinAlgError, ValueError):
+        return np.ones(nreal)
+    v = v[:, 0]
+    t1 = np.conj(v) * (n_mat.conj().T @ (d @ (mp @ v)))  # per column of N
+    t2 = (v.conj() @ g @ n_mat) * v
+    per_col = 2.0 * t1.real - 2.0 * t2.imag
+    out = np.empty(nreal)
+    for k, b in enumerate(_real_blocks(st)):
+        out[k] = rdiag[b.offset] * per_col[b.sl].sum()
+    return out
+
+
+def prove_upper(
+    st: BlockStructure,
+    m: np.ndarray,
+    beta: float,
+    *,
+    p0: np.ndarray | None = None,
+    max_nodes: int = 2000,
+    accuracy: float = 1e-4,
+    keep_leaves: bool = True,
+) -> BranchResult:
+    """Try to prove ``μ(M) < beta`` by branch and bound on the real blocks.
+
+    Parameters
+    ----------
+    st : BlockStructure
+        The structure; only its real blocks are split (complex blocks keep their ball).
+    m : ndarray, shape (n, n)
+        Padded square matrix (``st.pad(M)``).
+    beta : float
+        The bound to prove.
+    p0 : ndarray, optional
+        Warm start of the root's D,G optimisation (``UpperResult.params``).
+    max_nodes : int
+        Budget of boxes examined.
+    accuracy : float
+        Optimality target of each box's D,G optimisation (every leaf is certified by its own
+        (D, G) whatever the value).
+    keep_leaves : bool
+        Keep the certificates of the leaves (memory: two n×n matrices per leaf).
+
+    Returns
+    -------
+    BranchResult
+    """
+    if beta <= 0:
+        raise ValueError("prove_upper: beta must be positive")
+    reals = _real_blocks(st)
+    nreal = len(reals)
+    sc = Scalings(st)
+    rad0 = np.full(nreal, 1.0 / beta)
+    stack = [(np.zeros(nreal), rad0, None, p0)]
+    nodes = solves = 0
+    leaves: list[Leaf] = []
+    thr = (1.0 - LEAF_MARGIN) ** 2
+    while stack:
+        centre, radius, dg, p = stack.pop()
+        nodes += 1
+        if nodes > max_nodes:
+            return BranchResult(False, beta, "budget", nodes - 1, solves, leaves)
+        try:
+            a, n_mat, rdiag = _box_matrices(st, m, beta, centre, radius)
+        except np.linalg.LinAlgError:
+            return BranchResult(False, beta, "singular", nodes, solves, leaves)
+        mp = n_mat * rdiag[None, :]
+        well = None
+        if dg is not None:
+            # the parent's scalings often certify a child outright
+            _, ok = check_lmi(mp, dg[0], dg[1], thr)
+            if ok:
+                well = np.linalg.cond(a) <= COND_MAX
+                if well:
+                    if keep_leaves:
+                        leaves.append(Leaf(centre, radius, dg[0], dg[1]))
+                    continue
+        res = upper_bound(sc, mp, p, accuracy=accuracy, newton=True)
+        solves += 1
+        if res.bound <= 1.0 - LEAF_MARGIN and not res.fallback:
+            if well is None:
+                well = np.linalg.cond(a) <= COND_MAX
+            if well:
+                if keep_leaves:
+                    leaves.append(Leaf(centre, radius, res.d, res.g))
+                continue
+        if nreal == 0:
+            return BranchResult(False, beta, "budget", nodes, solves, leaves)
+        sens = _sensitivity(st, n_mat, rdiag, res.d, res.g, nreal)
+        if not np.all(np.isfinite(sens)) or np.all(sens <= 0):
+            sens = radius.copy()
+        k = int(np.argmax(sens))
+        half = 0.5 * radius[k]
+        for sgn in (1.0, -1.0):
+            c2 = centre.copy()
+            r2 = radius.copy()
+            c2[k] += sgn * half
+            r2[k] = half
+            stack.append((c2, r2, (res.d, res.g), res.params))
+    return BranchResult(True, beta, "proven", nodes, solves, leaves)
