@@ -22,29 +22,8 @@ from threadpoolctl import threadpool_limits
 
 from ifl_nb.mu import mussv, robust_stability
 from ifl_nb.mu.mussv import ss_freqresp
-
-
-def random_lft(nblk: int, nmodes: int = 50, seed: int = 1):
-    """Seeded random stable modal system with nblk inputs/outputs (block-diagonal A)."""
-    import control
-
-    rng = np.random.default_rng(seed)
-    wn = np.logspace(-1, 2, nmodes)
-    zeta = rng.uniform(0.005, 0.03, nmodes)
-    a = np.zeros((2 * nmodes, 2 * nmodes))
-    for i, (w, z) in enumerate(zip(wn, zeta, strict=True)):
-        a[2 * i : 2 * i + 2, 2 * i : 2 * i + 2] = [[0, 1], [-(w**2), -2 * z * w]]
-    b = rng.standard_normal((2 * nmodes, nblk))
-    b[0::2] *= 0.0  # forces enter the velocity equations
-    b[1::2] *= (wn * zeta)[:, None] ** 0.5
-    c = rng.standard_normal((nblk, 2 * nmodes))
-    c[:, 1::2] *= 0.0  # displacement outputs
-    c[:, 0::2] *= (wn * zeta) ** 0.5
-    d = 0.02 * rng.standard_normal((nblk, nblk))
-    # normalise so that the peak of σ̄ is about 3 (μ then of order 1)
-    w = np.logspace(-1.5, 2.5, 400)
-    peak = np.linalg.norm(ss_freqresp(a, b, c, d, w), 2, axis=(1, 2)).max()
-    return control.ss(a, b * 3.0 / peak, c, d * 3.0 / peak)
+from ifl_nb.mu.problems import random_modal_lft
+from ifl_nb.mu.structure import parse_blk
 
 
 def ab13md(m: np.ndarray):
@@ -63,11 +42,17 @@ def main(argv=None) -> None:
     ap.add_argument(
         "--workers", type=int, default=0, help="processes for the sweep (0: every core)"
     )
+    ap.add_argument(
+        "--bnb-nodes",
+        type=int,
+        default=1000,
+        help="box budget per proof of the branch and bound on the peak (0: none)",
+    )
     args = ap.parse_args(argv)
     nblk = 40 if args.quick else 61
     nw = 60 if args.quick else 300
     npts = 1 if args.quick else 3
-    sys = random_lft(nblk)
+    sys = random_modal_lft(nblk)
     blk = [[-1, 0]] * nblk
     omega = np.logspace(-1.3, 2.3, nw)
     print(f"problem: {sys.nstates} states, {nblk} real scalar blocks, {nw} frequencies")
@@ -95,6 +80,30 @@ def main(argv=None) -> None:
         f"lower {rs.mu_lower:.6f} at {rs.critical_frequency:.5g} rad/s, gap {100 * gap_rs:.2f} %"
     )
 
+    # branch and bound on the real blocks, on the result of that sweep (the same step as
+    # robust_stability(..., bnb_gap=0.05), timed on its own)
+    gap_bb = gap_rs
+    if args.bnb_nodes > 0:
+        from ifl_nb.mu.analysis import _branch_peak
+
+        a, b, c, d = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
+        m0 = d - c @ np.linalg.solve(a, b)
+        b_all = rs.bounds.copy()
+        t = time.perf_counter()
+        br = _branch_peak(
+            parse_blk(blk), (a, b, c, d), m0, rs.omega, b_all, rs.mu_lower, 0.05, args.bnb_nodes
+        )
+        t_bb = time.perf_counter() - t
+        if br is not None:
+            gap_bb = (br.beta - rs.mu_lower) / br.beta
+            print(
+                f"branch and bound (target gap 5 %, {args.bnb_nodes} boxes per proof): "
+                f"{t_bb:.1f} s, {br.nodes} boxes; peak upper {br.dg_peak:.6f} -> {br.beta:.6f} "
+                f"(target {br.target:.6f}, {'reached' if br.reached else 'not reached'}), "
+                f"{len(br.omega)} frequencies lowered; gap {100 * gap_rs:.2f} % -> "
+                f"{100 * gap_bb:.2f} %"
+            )
+
     # AB13MD at a few points: the peak and two others
     others = np.linspace(0, nw - 1, npts + 2).astype(int)[1:-1]
     pts = [ipk] + [int(i) for i in others if i != ipk][: npts - 1]
@@ -115,7 +124,8 @@ def main(argv=None) -> None:
         )
     print(
         f"summary: time ratio AB13MD/ours min {min(ratios):.1f}x; upper-bound rel. diff "
-        f"max {max(diffs):+.2e} (ours - AB13MD); peak gap {100 * gap_rs:.2f} %; "
+        f"max {max(diffs):+.2e} (ours - AB13MD); peak gap {100 * gap_rs:.2f} % "
+        f"(D,G), {100 * gap_bb:.2f} % (branch and bound); "
         f"{nw}-point sweep with refinement {t_sweep:.1f} s ({nproc} processes)"
     )
 

@@ -11,9 +11,12 @@ robust_performance
     μ with a full complex performance block appended.
 nominal_performance
     H∞ norm of the performance channel.
+prove_mu_below
+    Branch and bound on the real blocks: a proof that μ(M) < β below the D,G bound.
 """
 
 from .analysis import (
+    BranchSummary,
     NominalPerformanceResult,
     RobustPerformanceResult,
     RobustStabilityResult,
@@ -24,11 +27,14 @@ from .analysis import (
     robust_performance,
     robust_stability,
 )
+from .branch import BranchResult, prove_mu_below
 from .mussv import MussvInfo, MussvOptions, mussv, ss_freqresp
 from .structure import BlockStructure, parse_blk
 
 __all__ = [
     "BlockStructure",
+    "BranchResult",
+    "BranchSummary",
     "MussvInfo",
     "MussvOptions",
     "NominalPerformanceResult",
@@ -39,6 +45,7 @@ __all__ = [
     "mussv",
     "nominal_performance",
     "parse_blk",
+    "prove_mu_below",
     "real_crossing",
     "robust_performance",
     "robust_stability",

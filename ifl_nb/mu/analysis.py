@@ -82,6 +82,8 @@ class BranchSummary:
     beta : float
         The peak bound proven: μ < beta at every frequency evaluated (grid, refinement
         points, ω = 0).
+    dg_peak : float
+        The peak of the D,G bound before the branch and bound.
     target : float
         The bound aimed at, ``mu_lower / (1 - bnb_gap)``.
     reached : bool
@@ -95,6 +97,7 @@ class BranchSummary:
     """
 
     beta: float
+    dg_peak: float
     target: float
     reached: bool
     omega: np.ndarray
@@ -663,6 +666,7 @@ def _branch_peak(st, abcd, m0, om_all, b_all, lo_v, gap, max_nodes, steps: int =
         b_all[i, 0] = min(b_all[i, 0], proven[i])
     return BranchSummary(
         beta=float(np.nanmax(b_all[:, 0])),
+        dg_peak=top,
         target=float(target),
         reached=rung == 0,
         omega=om_all[idx].copy(),

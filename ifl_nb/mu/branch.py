@@ -145,7 +145,7 @@ def prove_upper(
     *,
     p0: np.ndarray | None = None,
     max_nodes: int = 2000,
-    accuracy: float = 1e-4,
+    accuracy: float = 1e-3,
     keep_leaves: bool = True,
 ) -> BranchResult:
     """Try to prove ``μ(M) < beta`` by branch and bound on the real blocks.
@@ -164,7 +164,9 @@ def prove_upper(
         Budget of boxes examined.
     accuracy : float
         Optimality target of each box's D,G optimisation (every leaf is certified by its own
-        (D, G) whatever the value).
+        (D, G) whatever the value; the optimisation also stops as soon as the box is
+        certified).  On a 61-block problem 1e-3 took 419 boxes in 18 s, 1e-4 425 in 23 s
+        and 1e-2 555 in 18 s.
     keep_leaves : bool
         Keep the certificates of the leaves (memory: two n×n matrices per leaf).
 
@@ -202,7 +204,7 @@ def prove_upper(
                     if keep_leaves:
                         leaves.append(Leaf(centre, radius, dg[0], dg[1]))
                     continue
-        res = upper_bound(sc, mp, p, accuracy=accuracy, newton=True)
+        res = upper_bound(sc, mp, p, accuracy=accuracy, newton=True, target=1.0 - 2 * LEAF_MARGIN)
         solves += 1
         if res.bound <= 1.0 - LEAF_MARGIN and not res.fallback:
             if well is None:
@@ -225,3 +227,36 @@ def prove_upper(
             r2[k] = half
             stack.append((c2, r2, (res.d, res.g), res.params))
     return BranchResult(True, beta, "proven", nodes, solves, leaves)
+
+
+def prove_mu_below(m, blk, beta: float, *, max_nodes: int = 2000, **kw) -> BranchResult:
+    """Prove ``μ(M) < beta`` by branch and bound on the real blocks of ``blk``.
+
+    Parameters
+    ----------
+    m : array_like, shape (Σc, Σr)
+        One complex matrix.
+    blk : array_like of int, shape (nb, 2)
+        Block structure (MATLAB notation, as in :func:`ifl_nb.mu.mussv`).
+    beta : float
+        The bound to prove.
+    max_nodes : int
+        Budget of boxes examined.
+    **kw
+        Passed to :func:`prove_upper` (``accuracy``, ``keep_leaves``, ``p0``).
+
+    Returns
+    -------
+    BranchResult
+        ``proven`` True: every box of the real blocks is certified by its own (D, G)
+        (``leaves``, each re-checkable with :func:`check_leaf` on ``st.pad(m)``).
+    """
+    from .structure import parse_blk
+
+    st = parse_blk(blk)
+    m = np.asarray(m)
+    if m.shape != (st.m_rows, st.m_cols):
+        raise ValueError(
+            f"prove_mu_below: M has shape {m.shape} but blk needs ({st.m_rows}, {st.m_cols})"
+        )
+    return prove_upper(st, st.pad(m), beta, max_nodes=max_nodes, **kw)

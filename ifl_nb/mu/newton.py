@@ -229,8 +229,10 @@ class NewtonDG:
         p[sc.nx :] = np.clip(p[sc.nx :], -self.gmax, self.gmax)
         return p
 
-    def minimize(self, p, m, tau, *, maxiter=40, use_g=True):
+    def minimize(self, p, m, tau, *, maxiter=40, use_g=True, stop=None):
         """Modified Newton on f_τ with a backtracking line search; returns (p, iterations).
+
+        ``stop``: return as soon as the exact λmax falls to or below it.
 
         The Hessian's eigenvalues are replaced by their absolute values, floored at
         ``1e-6`` of the largest (the objective is not convex in (log t, γ), and the
@@ -245,6 +247,8 @@ class NewtonDG:
         for k in range(1, maxiter + 1):
             it = k
             val, lmax, g, h = self.derivatives(p, m, tau)
+            if stop is not None and lmax <= stop:
+                break
             g = g[:nvar]
             h = h[:nvar, :nvar]
             hv, hu = np.linalg.eigh(h)

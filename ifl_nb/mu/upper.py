@@ -337,6 +337,7 @@ def upper_bound(
     accuracy: float = 1e-7,
     taus=None,
     newton: bool | None = None,
+    target: float | None = None,
 ) -> UpperResult:
     """D,G upper bound of μ for one padded square matrix.
 
@@ -358,6 +359,9 @@ def upper_bound(
     newton : bool, optional
         Scalar structures: Newton's method (True) or L-BFGS-B (False); default Newton for
         padded sizes above ``NEWTON_MIN_N``.
+    target : float, optional
+        Newton's method: stop as soon as the bound is below ``target`` (a proof that
+        ``μ < target`` needs no optimum; used by the branch and bound).
     """
     if taus is None:
         taus = tuple(10.0 ** -np.arange(2, max(2, int(round(-np.log10(accuracy)))) + 1))
@@ -398,7 +402,8 @@ def upper_bound(
         best = hot if hot.bound <= cold.bound else cold
         best.iterations = hot.iterations + cold.iterations
         return best
-    return _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton)
+    stop = None if target is None else (target / scale) ** 2 * (1.0 - 1e-6)
+    return _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton, stop)
 
 
 #: first level of the method of centers above a warm start's value (relative)
@@ -447,7 +452,7 @@ def _plain_residual(m, d, g, beta2) -> float:
     return float(np.linalg.eigvalsh(0.5 * (lmi + lmi.conj().T))[-1]) / max(beta2, 1e-300)
 
 
-def _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton) -> UpperResult:
+def _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton, stop=None) -> UpperResult:
     """The optimisation of :func:`upper_bound` from the start ``p``, and its certificate."""
     nit = 0
     if use_newton:
@@ -455,18 +460,24 @@ def _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton) -> UpperRe
         from .newton import NewtonDG
 
         nd = NewtonDG(sc)
-        if not warm or not sc.has_g:
+        done = stop is not None and nd.value(p, mn, 1.0)[1] <= stop
+        if not done and (not warm or not sc.has_g):
             for tr in taus[:1] if sc.has_g else taus:
                 lam0 = nd.value(p, mn, 1.0)[1]
-                p, k = nd.minimize(p, mn, tr * max(abs(lam0), LAM_FLOOR), use_g=False)
+                p, k = nd.minimize(p, mn, tr * max(abs(lam0), LAM_FLOOR), use_g=False, stop=stop)
                 nit += k
-        if sc.has_g:
+                done = stop is not None and nd.value(p, mn, 1.0)[1] <= stop
+                if done:
+                    break
+        if sc.has_g and not done:
             # every level, warm or cold: near lightly damped modes a neighbour's optimum is
             # a start, not a near-optimum, and jumping straight to a sharp level stalls
             for tr in taus:
                 lam0 = nd.value(p, mn, 1.0)[1]
-                p, k = nd.minimize(p, mn, tr * max(abs(lam0), LAM_FLOOR), use_g=True)
+                p, k = nd.minimize(p, mn, tr * max(abs(lam0), LAM_FLOOR), use_g=True, stop=stop)
                 nit += k
+                if stop is not None and nd.value(p, mn, 1.0)[1] <= stop:
+                    break
     # stage 1: D only (complex bound), unless warm started with G
     elif not warm or not sc.has_g:
         lam0 = sc.objective(p, mn, 0.0, False)[2]
