@@ -90,12 +90,18 @@ def main(argv=None) -> None:
         m0 = d - c @ np.linalg.solve(a, b)
         b_all = rs.bounds.copy()
         t = time.perf_counter()
-        br = _branch_peak(
+        br, better = _branch_peak(
             parse_blk(blk), (a, b, c, d), m0, rs.omega, b_all, rs.mu_lower, 0.05, args.bnb_nodes
         )
         t_bb = time.perf_counter() - t
+        lo_bb = better[1] if better is not None else rs.mu_lower
+        if better is not None:
+            print(
+                f"branch and bound: lower bound {rs.mu_lower:.6f} -> {lo_bb:.6f} "
+                f"at {better[0]:.5g} rad/s"
+            )
         if br is not None:
-            gap_bb = (br.beta - rs.mu_lower) / br.beta
+            gap_bb = (br.beta - lo_bb) / br.beta
             print(
                 f"branch and bound (target gap 5 %, {args.bnb_nodes} boxes per proof): "
                 f"{t_bb:.1f} s, {br.nodes} boxes; peak upper {br.dg_peak:.6f} -> {br.beta:.6f} "
@@ -103,6 +109,8 @@ def main(argv=None) -> None:
                 f"{len(br.omega)} frequencies lowered; gap {100 * gap_rs:.2f} % -> "
                 f"{100 * gap_bb:.2f} %"
             )
+        else:
+            gap_bb = (max(rs.mu_upper, lo_bb) - lo_bb) / max(rs.mu_upper, lo_bb)
 
     # AB13MD at a few points: the peak and two others
     others = np.linspace(0, nw - 1, npts + 2).astype(int)[1:-1]

@@ -123,9 +123,19 @@ def test_proof_just_above_exact_mu(m_gap):
 
 def test_no_proof_below_exact_mu(m_gap):
     mu = exact_real_mu(m_gap)
-    res = prove_mu_below(m_gap, BLK, 0.98 * mu, max_nodes=400)
+    beta = 0.98 * mu
+    res = prove_mu_below(m_gap, BLK, beta, max_nodes=400)
     assert not res.proven
-    assert res.reason in ("budget", "singular")
+    # the lower-bound search inside the boxes finds the destabilising Δ of the box
+    assert res.reason == "destabilising"
+    delta = np.diag(res.delta).real
+    assert np.abs(delta).max() <= 1 / beta * (1 + 1e-9)
+    assert 1 / np.abs(delta).max() <= mu * (1 + 1e-6)  # and it is no better than the truth
+    sv = np.linalg.svd(np.eye(N) - m_gap @ np.diag(delta), compute_uv=False)
+    assert sv[-1] <= 1e-8 * sv[0]
+    # without the search the budget runs out
+    res = prove_mu_below(m_gap, BLK, beta, max_nodes=400, search_every=0)
+    assert not res.proven and res.reason == "budget"
 
 
 def test_mixed_structure_sound_and_root_proof():

@@ -592,7 +592,11 @@ def robust_stability(
     branch = None
     if bnb_gap is not None and opts.upper and lo_v > 0:
         if any(bk.kind == REAL for bk in st.blocks):
-            branch = _branch_peak(st, (a, b, c, d), m0, om_all, b_all, lo_v, bnb_gap, bnb_nodes)
+            branch, better = _branch_peak(
+                st, (a, b, c, d), m0, om_all, b_all, lo_v, bnb_gap, bnb_nodes
+            )
+            if better is not None:
+                lo_w, lo_v, lo_delta = better[0], better[1], st.unpad_delta(better[2])
             if branch is not None:
                 iu = int(np.nanargmax(b_all[:, 0]))
                 up_w, up_v = float(om_all[iu]), float(b_all[iu, 0])
@@ -629,22 +633,31 @@ def _branch_peak(st, abcd, m0, om_all, b_all, lo_v, gap, max_nodes, steps: int =
     Frequencies are proven in decreasing order of their D,G bound at the current target
     ``T``; when one fails (budget), ``T`` moves one rung up the geometric ladder from
     ``lo_v / (1 - gap)`` to the D,G peak (frequencies proven before stay proven: their μ is
-    below the old, smaller T).
+    below the old, smaller T).  When the search inside a box finds a destabilising Δ, the
+    lower bound rises to it (``b_all[:, 1]`` too) and the ladder starts again from the new
+    target.
+
+    Returns
+    -------
+    (BranchSummary or None, (ω, bound, padded Δ) or None)  the second: a better lower bound.
     """
     from .branch import prove_upper
+    from .lower import certify
 
     top = float(np.nanmax(b_all[:, 0]))
+    dg_peak = top
     target = lo_v / (1.0 - gap)
     if top <= target:
-        return None
+        return None, None
     ladder = target * (top / target) ** (np.arange(steps + 1) / steps)
     rung = 0
     proven: dict[int, float] = {}
     nodes = 0
+    better = None
     a, b, c, d = abcd
     with threadpool_limits(limits=1, user_api="blas"):
         for i in np.argsort(-b_all[:, 0]):
-            if b_all[i, 0] <= ladder[rung] or rung == steps:
+            if rung == steps or b_all[i, 0] <= ladder[rung]:
                 break
             w = float(om_all[i])
             if w == 0.0:
@@ -660,19 +673,33 @@ def _branch_peak(st, abcd, m0, om_all, b_all, lo_v, gap, max_nodes, steps: int =
                 if res.proven:
                     proven[int(i)] = float(ladder[rung])
                     break
+                if res.delta is not None:
+                    resid, val = certify(st, mp, res.delta)
+                    if val > lo_v:
+                        lo_v = val
+                        better = (w, val, res.delta)
+                        b_all[i, 1] = max(b_all[i, 1], val)
+                        target = lo_v / (1.0 - gap)
+                        if target >= top:
+                            rung = steps
+                            break
+                        ladder = target * (top / target) ** (np.arange(steps + 1) / steps)
+                        rung = 0
+                        continue
                 rung += 1
     idx = np.array(sorted(proven), int)
     for i in idx:
         b_all[i, 0] = min(b_all[i, 0], proven[i])
-    return BranchSummary(
+    summary = BranchSummary(
         beta=float(np.nanmax(b_all[:, 0])),
-        dg_peak=top,
+        dg_peak=dg_peak,
         target=float(target),
-        reached=rung == 0,
+        reached=bool(np.nanmax(b_all[:, 0]) <= target * (1 + 1e-12)),
         omega=om_all[idx].copy(),
         values=b_all[idx, 0].copy(),
         nodes=int(nodes),
     )
+    return summary, better
 
 
 def _continue_from_zero(st, abcd, m0, om, bnd, info, opts) -> np.ndarray:

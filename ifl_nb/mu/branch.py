@@ -64,15 +64,19 @@ class BranchResult:
     beta : float
         The bound that was tested.
     reason : str
-        ``"proven"``, ``"budget"`` (node budget spent) or ``"singular"`` (a box centre
-        makes ``I - M C`` singular: that C is a destabilising real Δ with max block
-        norm ≤ 1/beta, so μ(M) ≥ beta).
+        ``"proven"``, ``"budget"`` (node budget spent), ``"destabilising"`` (the lower-bound
+        search inside a box found a destabilising Δ with max block norm ≤ 1/beta, so
+        μ(M) ≥ beta: ``delta``) or ``"singular"`` (a box centre C makes ``I - M C``
+        singular: the same conclusion, ``delta`` = C).
     nodes : int
         Boxes examined.
     solves : int
         D,G optimisations run (the other boxes were certified by their parent's scalings).
     leaves : list of Leaf
         The certified boxes (all of them when ``proven``).
+    delta : ndarray or None
+        Padded destabilising Δ (``det(I - M Δ) ≈ 0``, checked) when the search disproved
+        ``beta``.
     """
 
     proven: bool
@@ -81,6 +85,7 @@ class BranchResult:
     nodes: int
     solves: int
     leaves: list = field(default_factory=list, repr=False)
+    delta: np.ndarray | None = field(default=None, repr=False)
 
 
 def _real_blocks(st: BlockStructure):
@@ -138,6 +143,37 @@ def _sensitivity(st, n_mat, rdiag, d, g, nreal):
     return out
 
 
+def _delta_of(st: BlockStructure, centre, dprime, radius=None, beta=None):
+    """Padded Δ = C + R Δ' of a box (Δ' None: the centre itself)."""
+    n = st.n
+    delta = np.zeros((n, n), complex)
+    for k, b in enumerate(_real_blocks(st)):
+        delta[b.sl, b.sl] = centre[k] * np.eye(b.size)
+    if dprime is not None:
+        rdiag = np.full(n, 1.0 / beta)
+        for k, b in enumerate(_real_blocks(st)):
+            rdiag[b.sl] = radius[k]
+        delta = delta + rdiag[:, None] * dprime
+    return delta
+
+
+def _search_box(st, m, mp, beta, centre, radius, res):
+    """A destabilising Δ of ``m`` inside the box (max block norm ≤ 1/β), or None."""
+    from .lower import DET_TOL, certify, lower_bound
+
+    try:
+        lb = lower_bound(st, mp, ub=max(res.bound, 1.0) * 1.01)
+    except (np.linalg.LinAlgError, ValueError):
+        return None
+    if lb.delta is None or lb.bound < 1.0:
+        return None
+    delta = _delta_of(st, centre, lb.delta, radius, beta)
+    resid, bound = certify(st, m, delta)
+    if resid <= DET_TOL and bound >= beta * (1 - 1e-9):
+        return delta
+    return None
+
+
 def prove_upper(
     st: BlockStructure,
     m: np.ndarray,
@@ -147,6 +183,7 @@ def prove_upper(
     max_nodes: int = 2000,
     accuracy: float = 1e-3,
     keep_leaves: bool = True,
+    search_every: int = 16,
 ) -> BranchResult:
     """Try to prove ``μ(M) < beta`` by branch and bound on the real blocks.
 
@@ -169,6 +206,11 @@ def prove_upper(
         and 1e-2 555 in 18 s.
     keep_leaves : bool
         Keep the certificates of the leaves (memory: two n×n matrices per leaf).
+    search_every : int
+        Run the lower-bound search (:func:`ifl_nb.mu.lower.lower_bound`) on ``M'`` of the
+        root and of every ``search_every``-th box that fails: a Δ' with ``μ``-lower ≥ 1
+        there gives the destabilising ``Δ = C + R Δ'`` of the original problem, which ends
+        the search (``beta`` cannot be proven).  0: never.
 
     Returns
     -------
@@ -192,7 +234,9 @@ def prove_upper(
         try:
             a, n_mat, rdiag = _box_matrices(st, m, beta, centre, radius)
         except np.linalg.LinAlgError:
-            return BranchResult(False, beta, "singular", nodes, solves, leaves)
+            return BranchResult(
+                False, beta, "singular", nodes, solves, leaves, _delta_of(st, centre, None)
+            )
         mp = n_mat * rdiag[None, :]
         well = None
         if dg is not None:
@@ -213,6 +257,10 @@ def prove_upper(
                 if keep_leaves:
                     leaves.append(Leaf(centre, radius, res.d, res.g))
                 continue
+        if search_every and (nodes - 1) % search_every == 0:
+            delta = _search_box(st, m, mp, beta, centre, radius, res)
+            if delta is not None:
+                return BranchResult(False, beta, "destabilising", nodes, solves, leaves, delta)
         if nreal == 0:
             return BranchResult(False, beta, "budget", nodes, solves, leaves)
         sens = _sensitivity(st, n_mat, rdiag, res.d, res.g, nreal)
