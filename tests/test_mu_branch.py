@@ -174,3 +174,28 @@ def test_robust_stability_gap_closed(plant):
         assert exact_real_mu(m) <= rs.mu_upper
     with pytest.raises(ValueError, match="bnb_gap"):
         robust_stability(plant, BLK, omega=om, bnb_gap=1.5)
+
+
+def test_branch_raises_a_weak_lower_bound(plant):
+    """Given half the lower bound, the box search finds a destabilising Δ and raises it."""
+    from ifl_nb.mu import closed_loop_poles
+    from ifl_nb.mu.analysis import _branch_peak
+
+    om = np.logspace(-1.3, 2.3, 60)
+    plain = robust_stability(plant, BLK, omega=om)
+    st = parse_blk(BLK)
+    a, b, c, d = (np.asarray(x, float) for x in (plant.A, plant.B, plant.C, plant.D))
+    m0 = d - c @ np.linalg.solve(a, b)
+    b_all = plain.bounds.copy()
+    weak = 0.5 * plain.mu_lower
+    summary, better = _branch_peak(st, (a, b, c, d), m0, plain.omega, b_all, weak, 0.02, 300)
+    assert better is not None
+    w, val, delta = better
+    assert weak < val <= plain.mu_upper * (1 + 1e-9)
+    dd = st.unpad_delta(delta)
+    assert np.abs(dd).max() == pytest.approx(1 / val, rel=1e-9)
+    # closing the loop with it puts a pole on the imaginary axis at w
+    poles = closed_loop_poles(plant, dd)
+    assert np.min(np.abs(poles - 1j * w)) <= 1e-6 * max(1.0, w)
+    # and no bound is proven below a destabilising Δ
+    assert summary.beta >= val
