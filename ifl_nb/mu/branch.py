@@ -14,8 +14,9 @@ structured ball, and
 so the box holds no destabilising Δ when ``I - M C`` is regular and the D,G bound of ``M'``
 is below 1.  :func:`prove_upper` splits the boxes that fail (halving the real block whose
 radius the bound is most sensitive to) until every leaf is certified — then ``μ(M) < β`` —
-or a node budget is spent.  Each leaf keeps its ``(D, G)``: :func:`check_leaf` re-verifies
-it independently.
+or a node budget is spent; the first failing box and every 16th after it are searched for a
+destabilising Δ, which disproves β.  Each leaf keeps its ``(D, G)``: :func:`check_leaf`
+re-verifies it independently.
 """
 
 from __future__ import annotations
@@ -208,9 +209,9 @@ def prove_upper(
         Keep the certificates of the leaves (memory: two n×n matrices per leaf).
     search_every : int
         Run the lower-bound search (:func:`ifl_nb.mu.lower.lower_bound`) on ``M'`` of the
-        root and of every ``search_every``-th box that fails: a Δ' with ``μ``-lower ≥ 1
-        there gives the destabilising ``Δ = C + R Δ'`` of the original problem, which ends
-        the search (``beta`` cannot be proven).  0: never.
+        first box that fails (the root) and of every ``search_every``-th after it: a Δ'
+        with ``μ``-lower ≥ 1 there gives the destabilising ``Δ = C + R Δ'`` of the
+        original problem, which ends the search (``beta`` cannot be proven).  0: never.
 
     Returns
     -------
@@ -223,7 +224,7 @@ def prove_upper(
     sc = Scalings(st)
     rad0 = np.full(nreal, 1.0 / beta)
     stack = [(np.zeros(nreal), rad0, None, p0)]
-    nodes = solves = 0
+    nodes = solves = fails = 0
     leaves: list[Leaf] = []
     thr = (1.0 - LEAF_MARGIN) ** 2
     while stack:
@@ -257,7 +258,8 @@ def prove_upper(
                 if keep_leaves:
                     leaves.append(Leaf(centre, radius, res.d, res.g))
                 continue
-        if search_every and (nodes - 1) % search_every == 0:
+        fails += 1
+        if search_every and (fails - 1) % search_every == 0:
             delta = _search_box(st, m, mp, beta, centre, radius, res)
             if delta is not None:
                 return BranchResult(False, beta, "destabilising", nodes, solves, leaves, delta)
