@@ -80,14 +80,14 @@ class BranchSummary:
     Attributes
     ----------
     beta : float
-        The peak bound proven: μ < beta at every frequency evaluated (grid, refinement
-        points, ω = 0).
+        The peak of the upper bound afterwards: μ < beta at every frequency evaluated
+        (grid, refinement points, ω = 0), by a proof or by the D,G bound.
     dg_peak : float
         The peak of the D,G bound before the branch and bound.
     target : float
         The bound aimed at, ``mu_lower / (1 - bnb_gap)``.
     reached : bool
-        True when ``beta == target`` (within the ladder's first rung).
+        True when ``beta <= target``: the gap asked for was reached.
     omega : ndarray
         Frequencies (rad/s) whose D,G bound was replaced by a branch-and-bound bound.
     values : ndarray
