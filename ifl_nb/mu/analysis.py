@@ -582,13 +582,7 @@ def robust_stability(
         val0, delta0 = zero_frequency_lower(st, m0, seed=opts.seed)
         if delta0 is not None and val0 > lo_v * (1 + 1e-12):
             lo_w, lo_v, lo_delta = 0.0, float(val0), st.unpad_delta(delta0)
-    if extra_w:
-        om_all = np.concatenate([om, extra_w])
-        b_all = np.vstack([bnd, np.array(extra_b)])
-        order = np.argsort(om_all)
-        om_all, b_all = om_all[order], b_all[order]
-    else:
-        om_all, b_all = om, bnd.copy()
+    om_all, b_all = _merge_points(om, bnd, extra_w, extra_b)
     branch = None
     if bnb_gap is not None and opts.upper and lo_v > 0:
         if any(bk.kind == REAL for bk in st.blocks):
@@ -625,6 +619,16 @@ def robust_stability(
         info=info,
         branch=branch,
     )
+
+
+def _merge_points(om, bnd, extra_w, extra_b):
+    """The grid and the extra evaluation points, sorted in ω (a new bounds array)."""
+    if not extra_w:
+        return om, bnd.copy()
+    om_all = np.concatenate([om, extra_w])
+    b_all = np.vstack([bnd, np.array(extra_b)])
+    order = np.argsort(om_all)
+    return om_all[order], b_all[order]
 
 
 def _branch_peak(st, abcd, m0, om_all, b_all, lo_v, gap, max_nodes, steps: int = 8):
@@ -895,13 +899,7 @@ def robust_performance(
             extra_b.append(bb[0])
             lo_v = max(lo_v, float(bb[0, 1]))
     up_v = max(up_v, lo_v)
-    if extra_w:
-        om_all = np.concatenate([om, extra_w])
-        b_all = np.vstack([bnd, np.array(extra_b)])
-        order = np.argsort(om_all)
-        om_all, b_all = om_all[order], b_all[order]
-    else:
-        om_all, b_all = om, bnd
+    om_all, b_all = _merge_points(om, bnd, extra_w, extra_b)
     ok = True if up_v < 1 else (False if lo_v >= 1 else None)
     return RobustPerformanceResult(
         mu_upper=up_v,
