@@ -296,6 +296,43 @@ def test_cmg_closed_loop_stable_with_three_momentum_modes(cmg):
     )
 
 
+def _cmg_t11(cmg):
+    ctrl = cm.design_controller(cmg.nominal, cmg.vehicle)
+    cu = ctrl.close(cmg.uncertain)
+    pairs = cmg.uncertain.pair_names
+    return cm.shift_neutral_modes(cu[pairs, pairs], 1e-4)[0]
+
+
+def test_cmg_mu_grid_covers_every_lightly_damped_mode(cmg):
+    T11 = _cmg_t11(cmg)
+    w = cm.mu_frequencies(T11)
+    p = np.linalg.eigvals(np.asarray(T11.A))
+    p = p[p.imag > 0]
+    wn, z = np.abs(p), -p.real / np.abs(p)
+    light = wn[(z < 0.08) & ((wn < 20.0) | (wn > 500.0))]
+    assert light.size and light.max() > 1000.0  # the gimbal mode the old 1000 rad/s cap missed
+    for wk in light:
+        assert np.min(np.abs(w - wk)) <= 1e-9 * wk
+    fast = wn[(z < 0.08) & (wn > 500.0)]
+    for wk in fast:  # the cluster around each fast mode
+        near = w[np.abs(w - wk) <= 0.016 * wk]
+        assert near.size == 6 and near.min() < 0.99 * wk < wk < 1.005 * wk <= near.max()
+    assert w.max() >= 1.5 * wn[z < 0.08].max() * (1 - 1e-9) and w.min() == pytest.approx(0.05)
+
+
+def test_repeated_mu_frequencies_picks_the_top_of_each_peak():
+    w = np.array([1.0, 2.0, 10.0, 10.2, 10.4, 30.0, 100.0, 101.0, 102.0, 103.0])
+    u = np.array([0.1, 0.9, 2.0, 2.5, 2.2, 0.3, 3.0, 3.1, 2.9, 1.0])
+    sel = cm.repeated_mu_frequencies(w, u, per_peak=2, peaks=2)
+    np.testing.assert_array_equal(sel, [10.2, 10.4, 100.0, 101.0])
+    # the repeated-structure values at those points, and the per-pair bound elsewhere:
+    # 0.9 at 2 rad/s is the largest point farther than 5 % from every chosen frequency
+    b, wf = cm.repeated_bound(w, u, sel, np.array([0.4, 0.5, 0.6, 0.7]))
+    assert (b, wf) == (0.9, 2.0)
+    b, _ = cm.repeated_bound(w, u, sel, np.array([0.4, 0.5, 1.6, 0.7]))
+    assert b == 1.6
+
+
 def test_shuttle_closed_loop_nominally_stable(shuttle):
     ctrl = sh.design_controller(shuttle.nominal)
     cl = ctrl.close(shuttle.nominal)

@@ -92,3 +92,23 @@ def test_yaw_phase_margin_from_a_dense_response(res, models):
     k = int(np.argmin(np.abs(np.abs(g) - 1.0)))
     pm = np.remainder(np.degrees(np.angle(g[k])), 360.0) - 180.0
     assert abs(pm - res["yaw_pm_deg"]) < 0.2
+
+
+@pytest.mark.slow
+def test_real_mu_peak_not_below_a_bound_at_the_fastest_gimbal_mode(res, models):
+    # independent of the notebook's grid: certified lower bound at the fastest lightly
+    # damped closed-loop mode; the notebook's per-pair real μ peak must not be below it
+    from ifl_nb.mu import mussv
+
+    ctrl = cm.design_controller(models.nominal, models.vehicle)
+    cu = ctrl.close(models.uncertain)
+    pairs = models.uncertain.pair_names
+    T11 = cm.shift_neutral_modes(cu[pairs, pairs], 1e-4)[0]
+    p = np.linalg.eigvals(np.asarray(T11.A))
+    p = p[(p.imag > 0) & (-p.real / np.abs(p) < 0.08)]
+    wk = float(np.abs(p).max())
+    m = np.asarray(ct.frequency_response(T11, [wk * 1.005], squeeze=False).complex)
+    bounds, _ = mussv(np.moveaxis(m, -1, 0), models.uncertain.blk)
+    lower = float(bounds[0, 1])
+    assert lower > 1.0
+    assert res["mu_real_upper"] >= lower * (1 - 1e-6)

@@ -75,6 +75,8 @@ __all__ = [
     "attitude_model",
     "attitude_pi",
     "mu_frequencies",
+    "repeated_mu_frequencies",
+    "repeated_bound",
     "neutral_projector",
     "shift_neutral_modes",
     "steering_logic",
@@ -237,19 +239,71 @@ def shift_neutral_modes(sys: ct.StateSpace, eps: float = 1e-4) -> tuple[ct.State
 
 
 def mu_frequencies(T11: ct.StateSpace) -> np.ndarray:
-    """The μ grid used for this example (rad/s): 12 log-spaced points in 0.05 ... 1000, the
-    closed-loop modes with ζ < 0.08 below 20 rad/s (first flex modes, attitude loop), and
-    those above 500 rad/s (the CMG gimbal-nutation modes, damped by the gimbal-rate loops)
-    with a cluster of points at ±0.5, ±1 and -1.5 % around each (the real-μ lower bound is
-    found reliably there only with close, warm-started neighbours); see
-    :func:`ifl_nb.examples.shuttle.mu_grid`."""
+    """The μ grid used for this example (rad/s).
+
+    12 log-spaced points from 0.05 rad/s to ``w_top`` (1000 rad/s, or 1.5 × the fastest
+    lightly damped closed-loop mode when that is higher); the closed-loop modes with
+    ζ < 0.08 below 20 rad/s (first flex modes, attitude loop); and every such mode above
+    500 rad/s (the CMG gimbal modes, damped only by the gimbal-rate loops) with a cluster
+    of points at -1.5, -1, -0.5, +0.5 and +1 % around it (the real-μ lower bound is found
+    reliably there only with close, warm-started neighbours).  See
+    :func:`ifl_nb.examples.shuttle.mu_grid`.
+    """
     from ifl_nb.examples.shuttle import mu_grid
 
-    low = mu_grid(T11, 0.05, 1000.0, 12, zeta_max=0.08, modal_max=20.0)
-    high = mu_grid(T11, 500.0, 1000.0, 2, zeta_max=0.08)
-    high = high[(high > 500.0) & (high < 1000.0)]
-    cluster = np.outer(high, [0.985, 0.99, 0.995, 1.0, 1.005, 1.01]).ravel()
+    modes = mu_grid(T11, 500.0, np.inf, 0, zeta_max=0.08)  # n = 0: the modes alone
+    modes = modes[modes > 500.0]
+    w_top = max(1000.0, 1.5 * float(modes.max())) if modes.size else 1000.0
+    low = mu_grid(T11, 0.05, w_top, 12, zeta_max=0.08, modal_max=20.0)
+    cluster = np.outer(modes, [0.985, 0.99, 0.995, 1.0, 1.005, 1.01]).ravel()
     return np.unique(np.concatenate([low, cluster]))
+
+
+def repeated_mu_frequencies(
+    omega: np.ndarray, upper: np.ndarray, *, per_peak: int = 3, peaks: int = 2, sep: float = 0.05
+) -> np.ndarray:
+    """Frequencies (rad/s) at which to evaluate μ with one repeated δ per parameter.
+
+    That structure admits fewer Δ than one independent δ per pair, so its μ is never above
+    the per-pair μ; it is expensive, so it is evaluated only where the per-pair upper bound
+    ``upper`` (on ``omega``) is largest: the ``per_peak`` largest points of each of the
+    ``peaks`` highest peaks, a peak being the points within a relative distance ``sep`` of
+    the peak's top.  Elsewhere the per-pair bound bounds it (see :func:`repeated_bound`).
+    """
+    omega = np.asarray(omega, dtype=float)
+    upper = np.asarray(upper, dtype=float)
+    chosen: list[int] = []
+    free = np.ones(omega.size, dtype=bool)
+    for _ in range(peaks):
+        if not free.any():
+            break
+        top = int(np.argmax(np.where(free, upper, -np.inf)))
+        near = free & (np.abs(omega - omega[top]) <= sep * omega[top])
+        idx = np.nonzero(near)[0]
+        chosen.extend(idx[np.argsort(-upper[idx])[:per_peak]].tolist())
+        free &= ~near
+    return np.unique(omega[chosen])
+
+
+def repeated_bound(
+    omega: np.ndarray,
+    upper: np.ndarray,
+    w_rep: np.ndarray,
+    upper_rep: np.ndarray,
+    sep: float = 0.05,
+) -> tuple[float, float]:
+    """Upper bound of the repeated-δ μ over every frequency of ``omega``.
+
+    At the frequencies ``w_rep`` its own upper bounds ``upper_rep`` are used; at the other
+    points of ``omega`` farther than ``sep`` (relative) from all of ``w_rep``, the per-pair
+    bound ``upper``.  Returns ``(bound, frequency_of_the_largest_far_point)``.
+    """
+    omega = np.asarray(omega, dtype=float)
+    w_rep = np.asarray(w_rep, dtype=float)
+    far = np.array([np.min(np.abs(w - w_rep)) / w > sep for w in omega])
+    kf = int(np.argmax(np.where(far, upper, -np.inf)))
+    far_val = float(upper[kf]) if far.any() else -np.inf
+    return max(float(np.max(upper_rep)), far_val), float(omega[kf])
 
 
 def _gimbal_states(nominal: ct.StateSpace, kind: str) -> list[str]:
@@ -540,6 +594,7 @@ def analyse(
     rtol: float = RTOL,
     neutral_shift: float = 1e-4,
     n_repeated: int = 3,
+    n_peaks: int = 2,
 ) -> CMGAnalysis:
     """Run the CMG-spacecraft analysis (see the module docstring).
 
@@ -554,9 +609,10 @@ def analyse(
     refine : μ peak refinement in frequency
     rtol : IFL rank tolerance (:data:`RTOL`; ``1e-9`` keeps every numerical direction)
     neutral_shift : rad/s, see :func:`shift_neutral_modes`
-    n_repeated : μ with repeated scalars (``blk_repeated``) is computed at the
-        ``n_repeated`` frequencies where the independent-pair real μ upper bound is largest,
-        plus its peak frequency (it can only be lower: fewer admissible Δ)
+    n_repeated, n_peaks : μ with repeated scalars (``blk_repeated``) is computed at the
+        ``n_repeated`` frequencies where the independent-pair real μ upper bound is largest
+        in each of its ``n_peaks`` highest peaks (:func:`repeated_mu_frequencies`; it can
+        only be lower there: fewer admissible Δ)
     """
     from ifl_nb.analysis import margins, robust_stability_analysis
     from ifl_nb.simulate import worst_case_delta
@@ -609,9 +665,10 @@ def analyse(
     if repeated_mu:
         # μ with repeated scalars is never above μ with independent pairs (fewer Δ), so
         # it is evaluated where the latter's upper bound is largest
-        b = np.asarray(mu_r.bounds)[:, 0]
-        top = np.asarray(mu_r.omega)[np.argsort(-b)[:n_repeated]]
-        w_rep = np.unique(np.append(top, mu_r.peak_frequency))
+        w_rep = repeated_mu_frequencies(
+            mu_r.omega, np.asarray(mu_r.bounds)[:, 0], per_peak=n_repeated, peaks=n_peaks
+        )
+        w_rep = np.unique(np.append(w_rep, mu_r.peak_frequency))
         t0 = time.perf_counter()
         mu_p = robust_stability_analysis(T11, unc.blk_repeated, w_rep, refine=False)
         timings["mu_repeated"] = time.perf_counter() - t0
