@@ -1,21 +1,27 @@
-"""Benchmark of ifl_nb.mu.mussv against SLICOT AB13MD (slycot) on a 61-real-block problem.
+"""Benchmark of ifl_nb.mu.mussv against SLICOT AB13MD (slycot) on two real-μ problems.
 
-The problem: the frequency response of a seeded random stable LFT with ~100 states (50
+``random``: the frequency response of a seeded random stable LFT with 100 states (50
 lightly damped modes, damping 0.5-3 %) and 61 real scalar uncertainty channels, the
-structure of the seed's 61-parameter spacecraft example.  AB13MD takes tens of seconds per
-point at this size, so it is compared at 3 frequencies only (the peak of our upper bound
-and two others).
+structure of the seed's 61-parameter spacecraft example.  ``cmg``: that spacecraft itself,
+this project's reconstruction of it: T11 of the closed loop of notebook 04 (four
+single-gimbal CMGs, 40 flex modes, 101 states), whose IFL extraction gives 85 real scalar
+pairs (the seed's 61 plus the extra directions our model resolves).  AB13MD takes tens of
+seconds per point at these sizes, so it is compared at 3 frequencies only (the peak of our
+upper bound and two others).
 
-Printed: per-point time ratio AB13MD / ours, relative difference of the upper bounds,
-the lower/upper gap at the peak, and the wall time of a 300-point sweep.
+Printed per problem: per-point time ratio AB13MD / ours, relative difference of the upper
+bounds, the lower/upper gap at the peak (D,G and after branch and bound), and the wall time
+of a 300-point sweep.
 
-Usage: python bench/bench_mu.py [--quick]   (--quick: 40 blocks, 60 points, 1 AB13MD point)
+Usage: python bench/bench_mu.py [--problem random|cmg|both] [--quick]
+(--quick: random problem with 40 blocks, 60 points, 1 AB13MD point)
 """
 
 from __future__ import annotations
 
 import argparse
 import time
+import warnings
 
 import numpy as np
 from threadpoolctl import threadpool_limits
@@ -24,6 +30,20 @@ from ifl_nb.mu import mussv, robust_stability
 from ifl_nb.mu.mussv import ss_freqresp
 from ifl_nb.mu.problems import random_modal_lft
 from ifl_nb.mu.structure import parse_blk
+
+
+def cmg_t11():
+    """T11 of the four-CMG spacecraft's closed loop (notebook 04) and its real-pair blk."""
+    from ifl_nb.examples import cmg_spacecraft as cm
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        models = cm.load()
+    ctrl = cm.design_controller(models.nominal, models.vehicle)
+    cu = ctrl.close(models.uncertain)
+    pairs = models.uncertain.pair_names
+    t11, _ = cm.shift_neutral_modes(cu[pairs, pairs], 1e-4)
+    return t11, [list(map(int, r)) for r in models.uncertain.blk]
 
 
 def ab13md(m: np.ndarray):
@@ -39,6 +59,7 @@ def ab13md(m: np.ndarray):
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="small, fast version")
+    ap.add_argument("--problem", choices=("random", "cmg", "both"), default="both")
     ap.add_argument(
         "--workers", type=int, default=0, help="processes for the sweep (0: every core)"
     )
@@ -49,16 +70,34 @@ def main(argv=None) -> None:
         help="box budget per proof of the branch and bound on the peak (0: none)",
     )
     args = ap.parse_args(argv)
-    nblk = 40 if args.quick else 61
-    nw = 60 if args.quick else 300
-    npts = 1 if args.quick else 3
-    sys = random_modal_lft(nblk)
-    blk = [[-1, 0]] * nblk
-    omega = np.logspace(-1.3, 2.3, nw)
-    print(f"problem: {sys.nstates} states, {nblk} real scalar blocks, {nw} frequencies")
-    from ifl_nb.mu.mussv import MussvOptions, _available_cores
+    from ifl_nb.mu.mussv import _available_cores
 
     nproc = _available_cores() if args.workers == 0 else args.workers
+    if args.problem in ("random", "both"):
+        nblk = 40 if args.quick else 61
+        nw = 60 if args.quick else 300
+        print(f"== random modal LFT, {nblk} real scalar blocks")
+        run(
+            random_modal_lft(nblk),
+            [[-1, 0]] * nblk,
+            np.logspace(-1.3, 2.3, nw),
+            1 if args.quick else 3,
+            args.bnb_nodes,
+            nproc,
+        )
+    if args.problem in ("cmg", "both") and not args.quick:
+        sys, blk = cmg_t11()
+        print(f"== four-CMG spacecraft (notebook 04), T11 with {len(blk)} real scalar pairs")
+        # 0.05 rad/s (below the attitude loop) to 2500 rad/s (past the fastest gimbal mode)
+        run(sys, blk, np.logspace(np.log10(0.05), np.log10(2500.0), 300), 3, args.bnb_nodes, nproc)
+
+
+def run(sys, blk, omega, npts: int, bnb_nodes: int, nproc: int) -> None:
+    """Sweep, branch and bound on the peak, and the AB13MD comparison for one problem."""
+    nw = omega.size
+    print(f"problem: {sys.nstates} states, {len(blk)} real scalar blocks, {nw} frequencies")
+    from ifl_nb.mu.mussv import MussvOptions
+
     print(f"sweep in {nproc} process(es); per-point comparison in this process, 1 BLAS thread")
 
     # one sweep: robust_stability runs mussv on the grid, then refines the peak
@@ -83,7 +122,7 @@ def main(argv=None) -> None:
     # branch and bound on the real blocks, on the result of that sweep (the same step as
     # robust_stability(..., bnb_gap=0.05), timed on its own)
     gap_bb = gap_rs
-    if args.bnb_nodes > 0:
+    if bnb_nodes > 0:
         from ifl_nb.mu.analysis import _branch_peak
 
         a, b, c, d = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
@@ -91,7 +130,7 @@ def main(argv=None) -> None:
         b_all = rs.bounds.copy()
         t = time.perf_counter()
         br, better = _branch_peak(
-            parse_blk(blk), (a, b, c, d), m0, rs.omega, b_all, rs.mu_lower, 0.05, args.bnb_nodes
+            parse_blk(blk), (a, b, c, d), m0, rs.omega, b_all, rs.mu_lower, 0.05, bnb_nodes
         )
         t_bb = time.perf_counter() - t
         lo_bb = better[1] if better is not None else rs.mu_lower
@@ -103,7 +142,7 @@ def main(argv=None) -> None:
         if br is not None:
             gap_bb = (br.beta - lo_bb) / br.beta
             print(
-                f"branch and bound (target gap 5 %, {args.bnb_nodes} boxes per proof): "
+                f"branch and bound (target gap 5 %, {bnb_nodes} boxes per proof): "
                 f"{t_bb:.1f} s, {br.nodes} boxes; peak upper {br.dg_peak:.6f} -> {br.beta:.6f} "
                 f"(target {br.target:.6f}, {'reached' if br.reached else 'not reached'}), "
                 f"{len(br.omega)} frequencies lowered; gap {100 * gap_rs:.2f} % -> "

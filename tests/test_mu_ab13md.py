@@ -68,3 +68,28 @@ def test_repeated_real_full_scalings():
         assert np.allclose(delta[:2, :2], delta[0, 0] * np.eye(2))
         assert np.allclose(delta[2:5, 2:5], delta[2, 2] * np.eye(3))
         assert abs(delta[0, 0].imag) < 1e-14
+
+
+@pytest.mark.slow
+def test_upper_near_ab13md_on_the_cmg_spacecraft():
+    # a hard, ill-conditioned case from the examples: the four-CMG spacecraft's T11 (85 real
+    # scalar pairs) at 17.5 rad/s.  With 40 Newton steps per smoothing level the bound
+    # stalled 1.8 % above AB13MD's (0.3610 against 0.3545).
+    import warnings
+
+    import control as ct
+
+    from ifl_nb.examples import cmg_spacecraft as cm
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        models = cm.load()
+    ctrl = cm.design_controller(models.nominal, models.vehicle)
+    cu = ctrl.close(models.uncertain)
+    pairs = models.uncertain.pair_names
+    t11 = cm.shift_neutral_modes(cu[pairs, pairs], 1e-4)[0]
+    m = np.asarray(ct.frequency_response(t11, [17.5], squeeze=False).complex)[:, :, 0]
+    bnd, info = mussv(m, models.uncertain.blk)
+    ref = _ab13md(m, ["r"] * m.shape[0])
+    assert bnd[0] <= ref * (1 + 1e-3)
+    assert info.lmi_residual[0] <= info.lmi_tol and not info.fallback[0]

@@ -24,6 +24,12 @@ import numpy as np
 
 from .upper import LOG_T_BOUND, Scalings
 
+#: Newton iterations per smoothing level.  40 was too few on the four-CMG spacecraft's T11
+#: (85 real blocks) at 17.5 rad/s: the 2.7e-5 level needs 48 steps, and a level cut off
+#: early leaves the sharper levels stalled (0.3610 against AB13MD's 0.3545; 0.3547 with
+#: 100).  Levels that converge stop on the Newton decrement, so the cap costs nothing there.
+LEVEL_MAXITER = 100
+
 
 class NewtonDG:
     """Smoothed D,G objective with gradient and Hessian for a simple block structure."""
@@ -229,7 +235,7 @@ class NewtonDG:
         p[sc.nx :] = np.clip(p[sc.nx :], -self.gmax, self.gmax)
         return p
 
-    def minimize(self, p, m, tau, *, maxiter=40, use_g=True, stop=None):
+    def minimize(self, p, m, tau, *, maxiter=LEVEL_MAXITER, use_g=True, stop=None):
         """Modified Newton on f_τ with a backtracking line search; returns (p, iterations).
 
         ``stop``: return as soon as the exact λmax falls to or below it.

@@ -403,7 +403,19 @@ def upper_bound(
         best.iterations = hot.iterations + cold.iterations
         return best
     stop = None if target is None else (target / scale) ** 2 * (1.0 - 1e-6)
-    return _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton, stop)
+    res = _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton, stop)
+    if use_newton and sc.has_g and not warm and stop is None and not res.fallback:
+        # a cold start's continuation in τ can end above the optimum on ill-conditioned
+        # problems; one more pass of the levels from its end point recovers most of it
+        # (four-CMG T11, 85 real blocks, 17.5 rad/s: 0.35468 -> 0.35450, AB13MD 0.35455;
+        # +20-40 % Newton steps)
+        again = _upper_from(sc, m, mn, scale, res.params, True, maxiter, taus, True, None)
+        if again.bound < res.bound:
+            again.iterations += res.iterations
+            res = again
+        else:
+            res.iterations += again.iterations
+    return res
 
 
 #: first level of the method of centers above a warm start's value (relative)
