@@ -404,11 +404,10 @@ def upper_bound(
         return best
     stop = None if target is None else (target / scale) ** 2 * (1.0 - 1e-6)
     res = _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton, stop)
-    if use_newton and sc.has_g and not warm and stop is None and not res.fallback:
+    hard = res.iterations > RESTART_STEPS
+    if use_newton and sc.has_g and not warm and stop is None and not res.fallback and hard:
         # a cold start's continuation in τ can end above the optimum on ill-conditioned
         # problems; one more pass of the levels from its end point recovers most of it
-        # (four-CMG T11, 85 real blocks, 17.5 rad/s: 0.35468 -> 0.35450, AB13MD 0.35455;
-        # +20-40 % Newton steps)
         again = _upper_from(sc, m, mn, scale, res.params, True, maxiter, taus, True, None)
         if again.bound < res.bound:
             again.iterations += res.iterations
@@ -417,6 +416,14 @@ def upper_bound(
             res.iterations += again.iterations
     return res
 
+
+#: a cold Newton start that took more Newton steps than this gets a second pass of the
+#: smoothing levels from its end point.  Measured: on the random 61-block benchmark cold
+#: starts take 27-45 steps and a second pass changes the bound by < 1e-6 (and costs ~50 %
+#: more time); on the four-CMG T11 (85 real blocks) the points taking 113 and 181 steps
+#: (17.5 and 0.05 rad/s) gain 5e-4 and 4e-4 (17.5 rad/s: 0.35468 -> 0.35450, AB13MD
+#: 0.35455), those under 70 steps 1e-5 to 3e-5.
+RESTART_STEPS = 60
 
 #: first level of the method of centers above a warm start's value (relative)
 WARM_GAP = 0.05
