@@ -39,11 +39,7 @@ def cmg_t11():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         models = cm.load()
-    ctrl = cm.design_controller(models.nominal, models.vehicle)
-    cu = ctrl.close(models.uncertain)
-    pairs = models.uncertain.pair_names
-    t11, _ = cm.shift_neutral_modes(cu[pairs, pairs], 1e-4)
-    return t11, [list(map(int, r)) for r in models.uncertain.blk]
+    return cm.uncertain_t11(models), [list(map(int, r)) for r in models.uncertain.blk]
 
 
 def ab13md(m: np.ndarray):

@@ -296,15 +296,8 @@ def test_cmg_closed_loop_stable_with_three_momentum_modes(cmg):
     )
 
 
-def _cmg_t11(cmg):
-    ctrl = cm.design_controller(cmg.nominal, cmg.vehicle)
-    cu = ctrl.close(cmg.uncertain)
-    pairs = cmg.uncertain.pair_names
-    return cm.shift_neutral_modes(cu[pairs, pairs], 1e-4)[0]
-
-
 def test_cmg_mu_grid_covers_every_lightly_damped_mode(cmg):
-    T11 = _cmg_t11(cmg)
+    T11 = cm.uncertain_t11(cmg)
     w = cm.mu_frequencies(T11)
     p = np.linalg.eigvals(np.asarray(T11.A))
     p = p[p.imag > 0]
@@ -331,6 +324,8 @@ def test_repeated_mu_frequencies_picks_the_top_of_each_peak():
     assert (b, wf) == (0.9, 2.0)
     b, _ = cm.repeated_bound(w, u, sel, np.array([0.4, 0.5, 1.6, 0.7]))
     assert b == 1.6
+    b, wf = cm.repeated_bound(w[2:5], u[2:5], sel, np.array([0.4, 0.5, 0.6, 0.7]))
+    assert b == 0.7 and np.isnan(wf)  # no point far from the chosen ones
 
 
 def test_shuttle_closed_loop_nominally_stable(shuttle):

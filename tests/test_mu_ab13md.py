@@ -84,10 +84,7 @@ def test_upper_near_ab13md_on_the_cmg_spacecraft():
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         models = cm.load()
-    ctrl = cm.design_controller(models.nominal, models.vehicle)
-    cu = ctrl.close(models.uncertain)
-    pairs = models.uncertain.pair_names
-    t11 = cm.shift_neutral_modes(cu[pairs, pairs], 1e-4)[0]
+    t11 = cm.uncertain_t11(models)
     m = np.asarray(ct.frequency_response(t11, [17.5], squeeze=False).complex)[:, :, 0]
     bnd, info = mussv(m, models.uncertain.blk)
     ref = _ab13md(m, ["r"] * m.shape[0])

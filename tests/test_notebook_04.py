@@ -100,10 +100,7 @@ def test_real_mu_peak_not_below_a_bound_at_the_fastest_gimbal_mode(res, models):
     # damped closed-loop mode; the notebook's per-pair real μ peak must not be below it
     from ifl_nb.mu import mussv
 
-    ctrl = cm.design_controller(models.nominal, models.vehicle)
-    cu = ctrl.close(models.uncertain)
-    pairs = models.uncertain.pair_names
-    T11 = cm.shift_neutral_modes(cu[pairs, pairs], 1e-4)[0]
+    T11 = cm.uncertain_t11(models)
     p = np.linalg.eigvals(np.asarray(T11.A))
     p = p[(p.imag > 0) & (-p.real / np.abs(p) < 0.08)]
     wk = float(np.abs(p).max())

@@ -74,6 +74,7 @@ __all__ = [
     "momentum_jacobian",
     "attitude_model",
     "attitude_pi",
+    "uncertain_t11",
     "mu_frequencies",
     "repeated_mu_frequencies",
     "repeated_bound",
@@ -238,6 +239,18 @@ def shift_neutral_modes(sys: ct.StateSpace, eps: float = 1e-4) -> tuple[ct.State
     )
 
 
+def uncertain_t11(
+    models: CMGModels, design: CMGDesign | None = None, neutral_shift: float = 1e-4
+) -> ct.StateSpace:
+    """T11 (w_p → z_p, every uncertainty pair) of the closed loop with the controller of
+    :func:`design_controller`, its three momentum poles moved to ``-neutral_shift`` rad/s
+    (:func:`shift_neutral_modes`): the system μ is computed on."""
+    ctrl = design_controller(models.nominal, models.vehicle, design)
+    cu = ctrl.close(models.uncertain)
+    pairs = models.uncertain.pair_names
+    return shift_neutral_modes(cu[pairs, pairs], neutral_shift)[0]
+
+
 def mu_frequencies(T11: ct.StateSpace) -> np.ndarray:
     """The μ grid used for this example (rad/s).
 
@@ -296,14 +309,17 @@ def repeated_bound(
 
     At the frequencies ``w_rep`` its own upper bounds ``upper_rep`` are used; at the other
     points of ``omega`` farther than ``sep`` (relative) from all of ``w_rep``, the per-pair
-    bound ``upper``.  Returns ``(bound, frequency_of_the_largest_far_point)``.
+    bound ``upper``.  Returns ``(bound, frequency of the largest far point)`` (the frequency
+    is NaN when every point of ``omega`` is near ``w_rep``).
     """
     omega = np.asarray(omega, dtype=float)
+    upper = np.asarray(upper, dtype=float)
     w_rep = np.asarray(w_rep, dtype=float)
-    far = np.array([np.min(np.abs(w - w_rep)) / w > sep for w in omega])
+    far = np.min(np.abs(omega[:, None] - w_rep[None, :]), axis=1) > sep * omega
+    if not far.any():
+        return float(np.max(upper_rep)), float("nan")
     kf = int(np.argmax(np.where(far, upper, -np.inf)))
-    far_val = float(upper[kf]) if far.any() else -np.inf
-    return max(float(np.max(upper_rep)), far_val), float(omega[kf])
+    return max(float(np.max(upper_rep)), float(upper[kf])), float(omega[kf])
 
 
 def _gimbal_states(nominal: ct.StateSpace, kind: str) -> list[str]:

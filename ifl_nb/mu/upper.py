@@ -290,6 +290,14 @@ LAM_FLOOR = 1e-12
 #: smallest padded size for which the Newton optimiser is used (scalar structures)
 NEWTON_MIN_N = 30
 
+#: a cold Newton start that took more Newton steps than this gets a second pass of the
+#: smoothing levels from its end point.  Measured: on the random 61-block benchmark cold
+#: starts take 27-45 steps and a second pass changes the bound by < 1e-6 (and costs ~50 %
+#: more time); on the four-CMG T11 (85 real blocks) the points taking 113 and 181 steps
+#: (17.5 and 0.05 rad/s) gain 5e-4 and 4e-4 (17.5 rad/s: 0.35468 -> 0.35450, AB13MD
+#: 0.35455), those under 70 steps 1e-5 to 3e-5.
+RESTART_STEPS = 60
+
 #: relative tolerance of the LMI certificate check (on top of the rounding allowance)
 CERT_TOL = 1e-9
 #: rounding allowance of the eigenvalue computations, in units of n·eps·‖·‖
@@ -416,14 +424,6 @@ def upper_bound(
             res.iterations += again.iterations
     return res
 
-
-#: a cold Newton start that took more Newton steps than this gets a second pass of the
-#: smoothing levels from its end point.  Measured: on the random 61-block benchmark cold
-#: starts take 27-45 steps and a second pass changes the bound by < 1e-6 (and costs ~50 %
-#: more time); on the four-CMG T11 (85 real blocks) the points taking 113 and 181 steps
-#: (17.5 and 0.05 rad/s) gain 5e-4 and 4e-4 (17.5 rad/s: 0.35468 -> 0.35450, AB13MD
-#: 0.35455), those under 70 steps 1e-5 to 3e-5.
-RESTART_STEPS = 60
 
 #: first level of the method of centers above a warm start's value (relative)
 WARM_GAP = 0.05
