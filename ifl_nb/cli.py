@@ -197,13 +197,11 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             omega = tuple(np.logspace(np.log10(args.wmin), np.log10(args.wmax), args.points))
         options = sw.SweepOptions(omega=omega)
         output_folder(Path(args.results).resolve().parent, "--results")
-        sw._open_results(Path(args.results), sw.sweep_hash(cases, options))
+        done = sw.check_results(args.results, cases, options)
     except sw.SweepError as exc:
         raise CliError(str(exc)) from exc
-
-    def progress(done: int, total: int) -> None:
-        print(f"  {done}/{total} cases", flush=True)
-
+    if done:
+        print(f"resuming: {done} of {len(cases)} cases already in {args.results}", flush=True)
     with contextlib.ExitStack() as stack:
         client = None
         if args.scheduler or args.workers:
@@ -233,14 +231,14 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             args.results,
             options=options,
             client=client,
-            progress=progress,
+            progress=not args.no_progress,
             runner=sw.run_case,
         )
     cols = [c for c in df.columns if c not in ("case", "vehicle", "worst_part", "error")]
     print(df[cols].to_string(float_format=lambda x: f"{x:.4g}"))
     for _, row in df[df["error"] != ""].iterrows():
         print(f"  error in {row['case']}: {row['error']}")
-    print(f"results file: {args.results}")
+    print(f"results folder: {args.results} ({len(df)} cases)")
     return 0
 
 
@@ -324,10 +322,14 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "sweep",
         help="robustness over many cases: every vehicle dataset of the files, or a grid of "
-        "field values (--set); results in a Parquet file that resumes",
+        "field values (--set); results in a folder of Parquet parts that resumes",
     )
     p.add_argument("file", nargs="+", help=".Inp file(s)")
-    p.add_argument("--results", required=True, help="Parquet results file (resumed if it exists)")
+    p.add_argument(
+        "--results",
+        required=True,
+        help="results folder, one Parquet part per case (resumed if it exists)",
+    )
     p.add_argument("--vehicle", default=None, help="vehicle dataset swept with --set")
     p.add_argument(
         "--set",
@@ -346,6 +348,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--wmax", type=float, default=1e2, help="highest mu frequency, rad/s")
     p.add_argument("--scheduler", default=None, help="address of a Dask scheduler to run on")
     p.add_argument("--workers", type=int, default=None, help="start a local Dask cluster of N")
+    p.add_argument(
+        "--no-progress", action="store_true", help="no progress bar (it counts cases on stderr)"
+    )
     p.set_defaults(func=_cmd_sweep)
 
     return parser

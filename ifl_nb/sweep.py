@@ -19,11 +19,14 @@ paths are strings like ``"mass.ixx"``, ``"trajectory.qbar"``, ``"cmgs[0].delta0"
 ``"uncertainty.scale"`` (a factor on every range of the uncertainty set).
 
 :func:`run_sweep` runs the cases serially in-process, or on a Dask cluster with
-``client=`` (a ``dask.distributed.Client``).  Each finished case is one row of a pandas
-DataFrame, written as it goes to a Parquet results file (rewritten atomically after every
-row, so the file is valid at any moment); an interrupted sweep resumes without repeating a
-finished case, and a results file of a different sweep definition (a SHA-256 hash of the
-cases and options) is refused.
+``client=`` (a ``dask.distributed.Client``), with a progress bar counting cases.  Each
+finished case is one row of a pandas DataFrame, written as it goes to a results *folder*:
+one small Parquet part file per case (written atomically: a crash leaves no half-written
+part), beside ``_sweep.json``, the sweep definition (a SHA-256 hash of the cases and
+options) and its case keys.  Nothing is rewritten as the sweep grows.  An interrupted
+sweep resumes without repeating a finished case; a results folder of a different sweep
+definition is refused; :func:`read_results` (or ``pandas.read_parquet(folder)``) reads it
+back as one DataFrame.
 """
 
 from __future__ import annotations
@@ -38,6 +41,7 @@ import os
 import re
 import tempfile
 import time
+import warnings
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -50,6 +54,7 @@ __all__ = [
     "Case",
     "SweepError",
     "SweepOptions",
+    "check_results",
     "dataset_cases",
     "grid_cases",
     "list_cases",
@@ -64,8 +69,15 @@ __all__ = [
 
 #: Name of the varied value that scales every range of the uncertainty set.
 SCALE = "uncertainty.scale"
-#: Parquet schema metadata key holding the sweep definition hash.
+#: Parquet schema metadata key holding the sweep definition hash (in every part).
 META_KEY = b"ifl_nb.sweep.definition"
+#: The file of a results folder that names its sweep definition and case keys.
+META_FILE = "_sweep.json"
+#: Format name and version written in :data:`META_FILE`.
+FORMAT = "ifl-nb sweep results"
+VERSION = 2
+#: File name prefix of the part files (one per finished case).
+PART_PREFIX = "case-"
 #: Result columns after the varied values.
 RESULT_COLUMNS = (
     "case",
@@ -491,7 +503,7 @@ def run_case(case: Case, options: SweepOptions) -> dict[str, Any]:
     return row
 
 
-# ------------------------------------------------------------------------ results file
+# ------------------------------------------------------------------------ results folder
 def _sha(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
@@ -515,77 +527,335 @@ def _need_pyarrow() -> Any:
         import pyarrow.parquet as pq
     except ImportError as exc:  # pragma: no cover - dev extras bring it
         raise ImportError(
-            "sweep results files need pyarrow: python -m pip install pyarrow "
-            '(or pip install -e ".[dev]")'
+            'sweep results need pyarrow: python -m pip install pyarrow (or pip install -e ".[dev]")'
         ) from exc
     return pa, pq
 
 
-def read_results(path: str | Path) -> tuple[pd.DataFrame, str | None]:
-    """(rows, definition hash) of a results file (hash None when the file has none)."""
-    pa, pq = _need_pyarrow()
-    table = pq.read_table(path)
-    meta = table.schema.metadata or {}
-    digest = meta.get(META_KEY)
-    return table.to_pandas(), None if digest is None else digest.decode()
+def _part_name(key: str, digest: str) -> str:
+    """File name of a case's part: the definition's and the case key's hash prefixes."""
+    return f"{PART_PREFIX}{digest[:12]}-{_sha(key)[:16]}.parquet"
 
 
-def _write_results(path: Path, df: pd.DataFrame, digest: str) -> None:
-    """Write atomically (temporary file in the same folder, then rename)."""
-    pa, pq = _need_pyarrow()
-    table = pa.Table.from_pandas(df, preserve_index=False)
-    meta = dict(table.schema.metadata or {})
-    meta[META_KEY] = digest.encode()
-    table = table.replace_schema_metadata(meta)
+_STRINGS = ("case", "vehicle", "worst_part", "verdict", "error")
+
+
+def _schema(varied: Sequence[str], digest: str) -> Any:
+    """The one Arrow schema of every part of a sweep (varied values are float64)."""
+    pa, _ = _need_pyarrow()
+    fields = [pa.field(k, pa.float64()) for k in varied]
+    for c in RESULT_COLUMNS:
+        kind = pa.string() if c in _STRINGS else pa.int64() if c == "pairs" else pa.float64()
+        fields.append(pa.field(c, kind))
+    return pa.schema(fields, metadata={META_KEY: digest.encode()})
+
+
+def _coerce(row: Mapping[str, Any], schema: Any) -> dict[str, Any]:
+    """A runner's row on the schema: missing or NaN text is "", a missing number NaN;
+    keys outside the schema are dropped."""
+    pa, _ = _need_pyarrow()
+    out: dict[str, Any] = {}
+    for f in schema:
+        v = row.get(f.name)
+        missing = v is None or (isinstance(v, float) and math.isnan(v))
+        if pa.types.is_string(f.type):
+            out[f.name] = "" if missing else str(v)
+        elif pa.types.is_integer(f.type):
+            out[f.name] = 0 if missing else int(v)
+        else:
+            out[f.name] = math.nan if v is None else float(v)
+    return out
+
+
+def _atomic_write(path: Path, write: Callable[[Any], None]) -> None:
+    """``write(binary file)`` to a hidden temporary file beside ``path``, flushed to disk,
+    then renamed onto ``path``: readers see the old file or the whole new one, never a
+    part of it; a crash leaves only the hidden ``.tmp`` file."""
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    os.close(fd)
     try:
-        pq.write_table(table, tmp)
+        with os.fdopen(fd, "wb") as fh:
+            write(fh)
+            fh.flush()
+            os.fsync(fh.fileno())
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
 
 
-def _open_results(path: Path, digest: str) -> pd.DataFrame:
-    """Finished rows of an existing results file of the same sweep (empty when the file
-    does not exist); checks that the folder is writable."""
-    if path.exists() and path.is_dir():
-        raise SweepError(f"results file {path} is a folder")
-    folder = path.parent
-    if not folder.is_dir():
-        raise SweepError(f"results file {path}: folder {folder} does not exist")
+def _write_part(folder: Path, row: dict[str, Any], schema: Any, digest: str) -> None:
+    pa, pq = _need_pyarrow()
+    table = pa.Table.from_pylist([row], schema=schema)
+    _atomic_write(folder / _part_name(row["case"], digest), lambda fh: pq.write_table(table, fh))
+
+
+def _write_meta(folder: Path, digest: str, keys: Sequence[str], varied: Sequence[str]) -> None:
+    meta = {
+        "format": FORMAT,
+        "version": VERSION,
+        "definition": digest,
+        "varied": list(varied),
+        "cases": list(keys),
+    }
+    text = json.dumps(meta, indent=1).encode()
+    _atomic_write(folder / META_FILE, lambda fh: fh.write(text))
+
+
+def _varied(cases: Sequence[Case]) -> list[str]:
+    return list(dict.fromkeys(k for c in cases for k in c.values))
+
+
+@dataclass
+class _Folder:
+    """What a results folder holds: its definition, the rows of its readable parts, and
+    the parts it cannot use."""
+
+    digest: str
+    keys: list[str]
+    varied: list[str]
+    rows: list[dict[str, Any]]
+    damaged: list[tuple[Path, str]]  # unreadable or inconsistent parts: (file, why)
+    foreign: list[Path]  # parts of another definition or of no case of this one
+    leftovers: list[Path]  # hidden temporary files of interrupted writes
+
+
+def _read_meta(folder: Path) -> dict[str, Any]:
+    meta_path = folder / META_FILE
+    if not meta_path.is_file():
+        raise SweepError(
+            f"results folder {folder} is not a sweep results folder (no {META_FILE}): give "
+            "an empty or new folder"
+        )
+    try:
+        meta = json.loads(meta_path.read_text(encoding="utf-8"))
+        if meta.get("format") != FORMAT or not isinstance(meta.get("definition"), str):
+            raise ValueError("not written by ifl_nb.sweep")
+        if meta.get("version") != VERSION:
+            raise ValueError(f"format version {meta.get('version')!r}, this is {VERSION}")
+        keys, varied = list(meta["cases"]), list(meta["varied"])
+    except (ValueError, KeyError, TypeError) as exc:
+        raise SweepError(f"results folder {folder}: unusable {META_FILE} ({exc})") from exc
+    return {"definition": meta["definition"], "cases": keys, "varied": varied}
+
+
+def _scan(folder: Path) -> _Folder:
+    """Read a results folder: the fast path reads every part as one dataset; when that
+    fails or disagrees with the part names, every part is read alone to find the bad ones."""
+    pa, pq = _need_pyarrow()
+    meta = _read_meta(folder)
+    digest, keys, varied = meta["definition"], meta["cases"], meta["varied"]
+    expected = {_part_name(k, digest): k for k in keys}
+    files = sorted(folder.iterdir())
+    parts = [f for f in files if f.name.startswith(PART_PREFIX) and f.suffix == ".parquet"]
+    leftovers = [f for f in files if f.name.startswith("." + PART_PREFIX) and f.suffix == ".tmp"]
+    foreign = [f for f in parts if f.name not in expected]
+    known = [f for f in parts if f.name in expected]
+    rows: list[dict[str, Any]] = []
+    damaged: list[tuple[Path, str]] = []
+    try:
+        import pyarrow.dataset as ds
+
+        table = ds.dataset([str(f) for f in known], format="parquet").to_table() if known else None
+        got = [] if table is None else table.column("case").to_pylist()
+        if sorted(got) != sorted(expected[f.name] for f in known):
+            raise ValueError("the parts' cases do not match their names")
+        rows = [] if table is None else table.to_pylist()
+    except Exception:  # find the bad parts one by one
+        rows = []
+        for f in known:
+            try:
+                t = pq.read_table(f)
+            except Exception as exc:
+                damaged.append((f, f"unreadable: {type(exc).__name__}: {exc}"))
+                continue
+            found = (t.schema.metadata or {}).get(META_KEY, b"").decode()
+            if found != digest:
+                foreign.append(f)
+                continue
+            cases = t.column("case").to_pylist() if "case" in t.column_names else []
+            if cases != [expected[f.name]]:
+                damaged.append((f, f"holds {cases!r}, not the case its name says"))
+                continue
+            rows += t.to_pylist()
+    return _Folder(digest, keys, varied, rows, damaged, foreign, leftovers)
+
+
+def _list(paths: Sequence[Path], n: int = 3) -> str:
+    names = ", ".join(p.name for p in paths[:n])
+    return names + (f" and {len(paths) - n} more" if len(paths) > n else "")
+
+
+def _refuse_foreign(folder: Path, foreign: Sequence[Path]) -> None:
+    if foreign:
+        raise SweepError(
+            f"results folder {folder} holds {len(foreign)} part(s) of a different sweep "
+            f"definition ({_list(foreign)}): rows of two sweeps are never mixed; remove them "
+            "or give another folder"
+        )
+
+
+def _read_file_v1(path: Path) -> tuple[pd.DataFrame, str | None]:
+    """Rows and definition hash of a results file of the earlier single-file format."""
+    _, pq = _need_pyarrow()
+    table = pq.read_table(path)
+    digest = (table.schema.metadata or {}).get(META_KEY)
+    return table.to_pandas(), None if digest is None else digest.decode()
+
+
+def read_results(path: str | Path) -> tuple[pd.DataFrame, str | None]:
+    """The rows and the definition hash of a results folder (one row per finished case,
+    in case order).
+
+    Also reads a results *file* of the earlier single-file format (hash None when the
+    file has none).
+
+    Raises
+    ------
+    SweepError
+        Nothing there, not a sweep results folder, or a part that cannot be used (damaged
+        by a crash, or of another sweep definition): named, never left out silently.
+        :func:`run_sweep` on the same folder runs a damaged part's case again.
+    """
+    path = Path(path)
+    if path.is_file():
+        try:
+            return _read_file_v1(path)
+        except Exception as exc:
+            raise SweepError(f"{path} is not a sweep results file: {exc}") from exc
+    if not path.is_dir():
+        raise SweepError(f"no sweep results at {path}")
+    found = _scan(path)
+    _refuse_foreign(path, found.foreign)
+    if found.damaged:
+        bad = "; ".join(f"{p.name}: {why}" for p, why in found.damaged[:3])
+        raise SweepError(
+            f"results folder {path}: {len(found.damaged)} damaged part(s) ({bad}); run the "
+            "same sweep again to redo those cases"
+        )
+    return _frame(found.rows, found.keys, found.varied), found.digest
+
+
+@dataclass
+class _Opened:
+    kind: str  # "new", "folder" or "file" (the earlier single-file format)
+    rows: list[dict[str, Any]]
+    damaged: list[tuple[Path, str]] = field(default_factory=list)
+    leftovers: list[Path] = field(default_factory=list)
+
+
+def _probe(folder: Path, what: str) -> None:
     try:
         fd, probe = tempfile.mkstemp(dir=folder, prefix=".ifl-nb-probe-")
         os.close(fd)
         os.unlink(probe)
     except OSError as exc:
-        raise SweepError(f"results file {path}: cannot write in {folder} ({exc.strerror})") from exc
-    if path.exists() and not os.access(path, os.W_OK):
-        raise SweepError(f"results file {path} is read-only")
-    if not path.exists():
-        return pd.DataFrame()
-    try:
-        df, found = read_results(path)
-    except Exception as exc:
-        raise SweepError(f"results file {path} is not a sweep results file: {exc}") from exc
-    if found != digest:
-        raise SweepError(
-            f"results file {path} belongs to a different sweep definition (hash "
-            f"{(found or 'none')[:12]}, this sweep {digest[:12]}): give another file or "
-            "delete it; rows of two sweeps are never mixed"
+        raise SweepError(f"results {what}: cannot write in {folder} ({exc.strerror})") from exc
+
+
+def _different(path: Path, found: str | None, digest: str) -> SweepError:
+    return SweepError(
+        f"results {path} belong to a different sweep definition (hash "
+        f"{(found or 'none')[:12]}, this sweep {digest[:12]}): give another path or delete "
+        "them; rows of two sweeps are never mixed"
+    )
+
+
+def _open_results(path: Path, digest: str) -> _Opened:
+    """Check a results path for a sweep of definition ``digest`` without changing it."""
+    if path.is_file():
+        _probe(path.parent, str(path))
+        try:
+            df, found = _read_file_v1(path)
+        except Exception as exc:
+            raise SweepError(f"results file {path} is not a sweep results file: {exc}") from exc
+        if found != digest:
+            raise _different(path, found, digest)
+        return _Opened("file", df.to_dict("records"))
+    if path.is_dir():
+        if not any(path.iterdir()):
+            _probe(path, str(path))
+            return _Opened("new", [])
+        found = _scan(path)
+        if found.digest != digest:
+            raise _different(path, found.digest, digest)
+        _refuse_foreign(path, found.foreign)
+        _probe(path, str(path))
+        return _Opened("folder", found.rows, found.damaged, found.leftovers)
+    folder = path.parent
+    if not folder.is_dir():
+        raise SweepError(f"results {path}: folder {folder} does not exist")
+    _probe(folder, str(path))
+    return _Opened("new", [])
+
+
+def check_results(results: str | Path, cases: Sequence[Case], options: SweepOptions) -> int:
+    """Check, without changing anything, that :func:`run_sweep` can use ``results`` for
+    this sweep; return how many of its cases are finished there.
+
+    Raises
+    ------
+    SweepError
+        As :func:`run_sweep` would, before any case runs.
+    """
+    return len(_open_results(Path(results), sweep_hash(cases, options)).rows)
+
+
+def _prepare(path: Path, opened: _Opened, digest: str, cases: Sequence[Case]) -> None:
+    """Make ``path`` a results folder of this sweep: create it, convert a file of the
+    earlier format, move damaged parts aside (their cases run again) and remove the
+    temporary files of interrupted writes."""
+    keys, varied = [c.key for c in cases], _varied(cases)
+    if opened.kind == "new":
+        path.mkdir(exist_ok=True)
+        _write_meta(path, digest, keys, varied)
+    elif opened.kind == "file":
+        new = Path(tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".new"))
+        schema = _schema(varied, digest)
+        for row in opened.rows:
+            _write_part(new, _coerce(row, schema), schema, digest)
+        _write_meta(new, digest, keys, varied)
+        old = path.with_name(f".{path.name}.{os.getpid()}.old")
+        os.replace(path, old)
+        os.replace(new, path)
+        old.unlink()
+    for f in opened.leftovers:
+        f.unlink(missing_ok=True)
+    if opened.damaged:
+        for f, _ in opened.damaged:
+            os.replace(f, f.with_name("_damaged-" + f.name))
+        bad = "; ".join(f"{p.name}: {why}" for p, why in opened.damaged[:3])
+        warnings.warn(
+            f"results folder {path}: {len(opened.damaged)} damaged part(s) moved aside as "
+            f"_damaged-* ({bad}); their cases run again",
+            stacklevel=3,
         )
-    return df
 
 
 # ------------------------------------------------------------------------ running
+def _progress(progress: Any, total: int, done: int) -> tuple[Callable[[int], None], Any]:
+    """(update(done), close()) of the progress display chosen by ``progress``."""
+    if progress is True:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=total, initial=done, unit="case", desc="sweep", mininterval=0)
+
+        def update(n: int) -> None:
+            bar.update(n - bar.n)
+
+        return update, bar.close
+    if progress is None or progress is False:
+        return (lambda n: None), (lambda: None)
+    progress(done, total)
+    return (lambda n: progress(n, total)), (lambda: None)
+
+
 def run_sweep(
     cases: Sequence[Case],
     results: str | Path,
     *,
     options: SweepOptions | None = None,
     client: Any = None,
-    progress: Progress | None = None,
+    progress: bool | Progress | None = True,
     runner: Runner = run_case,
     retries: int = 2,
 ) -> pd.DataFrame:
@@ -596,16 +866,25 @@ def run_sweep(
     cases : sequence of Case
         The sweep (keys must be unique).
     results : str or Path
-        Parquet results file, written after every finished case.  When it exists, it must
-        come from the same sweep definition (:func:`sweep_hash`); its cases are skipped.
+        Results folder (created when missing; its parent folder must exist).  Each
+        finished case is one Parquet part file in it, written atomically, beside
+        ``_sweep.json`` (the sweep definition, :func:`sweep_hash`, and its case keys):
+        nothing is rewritten as the sweep grows.  When the folder exists it must belong to
+        the same sweep definition; its finished cases are skipped.  Read it back with
+        :func:`read_results` (or ``pandas.read_parquet(folder)``).  A results file of the
+        earlier single-file format of the same sweep is converted to a folder.
     options : SweepOptions, optional
         Analysis options of every case.
     client : dask.distributed.Client, optional
         Run the cases on this Dask cluster (default: serially in this process).
-    progress : callable, optional
-        ``progress(done, total)`` in cases, called once at the start and after each case.
+    progress : bool or callable, default True
+        True: a progress bar counting cases (``tqdm.auto``: a widget in Jupyter, text on
+        the terminal's standard error), finished cases of a resumed sweep counted from the
+        start; False or None: nothing; a callable: ``progress(done, total)`` in cases,
+        called once at the start and after each case.
     runner : callable
         ``runner(case, options) -> row`` (default :func:`run_case`; a cheap one in tests).
+        Keys of the row outside the results' columns are not kept.
     retries : int
         Dask retries of a case whose worker died; a case still lost is recorded as an
         error row.
@@ -618,37 +897,52 @@ def run_sweep(
     Raises
     ------
     SweepError
-        Duplicate keys, an unusable results file or one of another sweep, before any case
+        Duplicate keys, an unusable results path or one of another sweep, before any case
         runs.
+
+    Warns
+    -----
+    UserWarning
+        When parts damaged by a crash are found: they are moved aside (``_damaged-*``)
+        and their cases run again.
     """
     options = options or SweepOptions()
+    if not (progress is None or isinstance(progress, bool) or callable(progress)):
+        raise TypeError(
+            f"progress must be True (a bar), False or a callable progress(done, total), "
+            f"got {progress!r}"
+        )
+    if isinstance(retries, bool) or not isinstance(retries, int) or retries < 0:
+        raise SweepError(f"retries must be an integer >= 0, got {retries!r}")
     keys = [c.key for c in cases]
     if len(set(keys)) != len(keys):
         raise SweepError("case keys must be unique")
     path = Path(results)
     digest = sweep_hash(cases, options)
-    done = _open_results(path, digest)
-    finished = set(done["case"]) if len(done) else set()
+    opened = _open_results(path, digest)
+    _prepare(path, opened, digest, cases)
+    varied = _varied(cases)
+    schema = _schema(varied, digest)
+    rows = [_coerce(r, schema) for r in opened.rows]
+    finished = {r["case"] for r in rows}
     todo = [c for c in cases if c.key not in finished]
-    rows = done.to_dict("records") if len(done) else []
-    total = len(cases)
+    update, close = _progress(progress, len(cases), len(rows))
 
     def record(row: dict[str, Any]) -> None:
+        row = _coerce(row, schema)
+        _write_part(path, row, schema, digest)
         rows.append(row)
-        _write_results(path, _frame(rows, cases), digest)
-        if progress is not None:
-            progress(len(rows), total)
+        update(len(rows))
 
-    if progress is not None:
-        progress(len(rows), total)
-    if client is None:
-        for c in todo:
-            record(runner(c, options))
-    else:
-        _run_dask(client, todo, options, runner, retries, record)
-    if not path.exists():
-        _write_results(path, _frame(rows, cases), digest)
-    return _frame(rows, cases)
+    try:
+        if client is None:
+            for c in todo:
+                record(runner(c, options))
+        else:
+            _run_dask(client, todo, options, runner, retries, record)
+    finally:
+        close()
+    return _frame(rows, keys, varied)
 
 
 def _run_dask(client, todo, options, runner, retries, record) -> None:
@@ -668,17 +962,16 @@ def _run_dask(client, todo, options, runner, retries, record) -> None:
         record(row)
 
 
-def _frame(rows: list[dict[str, Any]], cases: Sequence[Case]) -> pd.DataFrame:
-    """Rows in case order, varied values first, then :data:`RESULT_COLUMNS`."""
-    order = {c.key: i for i, c in enumerate(cases)}
+def _frame(rows: list[dict[str, Any]], keys: Sequence[str], varied: Sequence[str]) -> pd.DataFrame:
+    """Rows in case order (``keys``), varied values first, then :data:`RESULT_COLUMNS`."""
+    order = {k: i for i, k in enumerate(keys)}
     df = pd.DataFrame(rows)
     if df.empty:
-        varied = list(cases[0].values) if cases else []
         return pd.DataFrame(columns=[*varied, *RESULT_COLUMNS])
     df = df.sort_values("case", key=lambda s: s.map(order)).reset_index(drop=True)
-    varied = [k for k in df.columns if k not in RESULT_COLUMNS]
+    cols = [*varied, *(k for k in df.columns if k not in RESULT_COLUMNS and k not in varied)]
     df["error"] = df["error"].fillna("").astype(str)
-    return df[[*varied, *RESULT_COLUMNS]]
+    return df[[*cols, *RESULT_COLUMNS]]
 
 
 # ------------------------------------------------------------------------ plots

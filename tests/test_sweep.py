@@ -1,8 +1,10 @@
-"""Robustness sweeps (issue #20): generators, results file and resume, bad input, CLI, Dask."""
+"""Robustness sweeps (issue #20): generators, results folder and resume, progress bar, bad
+input, CLI, Dask."""
 
 from __future__ import annotations
 
 import os
+import re
 import signal
 import sys
 import time
@@ -146,11 +148,15 @@ def test_results_of_another_sweep_are_refused(tmp_path):
     assert len(sw.read_results(res)[0]) == 2  # not mixed
 
 
-def test_unwritable_or_foreign_results_file_refused(tmp_path):
+def test_unwritable_or_foreign_results_path_refused(tmp_path):
     with pytest.raises(sw.SweepError, match="does not exist"):
         sw.run_sweep(_cases(1), tmp_path / "no" / "r.parquet", runner=cheap_runner)
-    with pytest.raises(sw.SweepError, match="is a folder"):
-        sw.run_sweep(_cases(1), tmp_path, runner=cheap_runner)
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "notes.txt").write_text("mine")
+    with pytest.raises(sw.SweepError, match="not a sweep results folder"):
+        sw.run_sweep(_cases(1), other, runner=cheap_runner)
+    assert sorted(p.name for p in other.iterdir()) == ["notes.txt"]  # left as it was
     junk = tmp_path / "junk.parquet"
     junk.write_text("not parquet")
     with pytest.raises(sw.SweepError, match="not a sweep results file"):
@@ -161,6 +167,167 @@ def test_unwritable_or_foreign_results_file_refused(tmp_path):
         ro.chmod(0o500)
         with pytest.raises(sw.SweepError, match="cannot write"):
             sw.run_sweep(_cases(1), ro / "r.parquet", runner=cheap_runner)
+
+
+def test_bad_progress_or_retries_refused(tmp_path):
+    with pytest.raises(TypeError, match="progress must be True"):
+        sw.run_sweep(_cases(1), tmp_path / "r", runner=cheap_runner, progress="yes")
+    with pytest.raises(sw.SweepError, match="retries must be an integer"):
+        sw.run_sweep(_cases(1), tmp_path / "r", runner=cheap_runner, retries=-1)
+    assert not (tmp_path / "r").exists()
+
+
+# ------------------------------------------------------------------------ results folder
+def _parts(folder: Path) -> list[Path]:
+    return sorted(folder.glob(sw.PART_PREFIX + "*.parquet"))
+
+
+def test_one_part_per_case_and_finished_parts_are_never_rewritten(tmp_path):
+    pd = pytest.importorskip("pandas")
+    cases, res = _cases(5), tmp_path / "r.parquet"
+    ran: list[str] = []
+
+    def interrupted(case, options):
+        if len(ran) == 2:
+            raise Interrupt
+        ran.append(case.key)
+        return cheap_runner(case, options)
+
+    with pytest.raises(Interrupt):
+        sw.run_sweep(cases, res, runner=interrupted, progress=False)
+    first = {p.name: p.stat() for p in _parts(res)}
+    assert len(first) == 2 and (res / sw.META_FILE).is_file()
+    df = sw.run_sweep(cases, res, runner=cheap_runner, progress=False)
+    after = {p.name: p.stat() for p in _parts(res)}
+    assert len(after) == 5 and len(df) == 5
+    for name, st in first.items():  # the two finished parts are untouched
+        assert (after[name].st_ino, after[name].st_mtime_ns) == (st.st_ino, st.st_mtime_ns)
+    rows, digest = sw.read_results(res)
+    assert list(rows["case"]) == [c.key for c in cases]
+    assert digest == sw.sweep_hash(cases, sw.SweepOptions())
+    assert rows.equals(df)
+    plain = pd.read_parquet(res)  # a plain Parquet dataset too
+    assert sorted(plain["case"]) == sorted(c.key for c in cases)
+
+
+def test_a_write_that_fails_midway_leaves_no_part(tmp_path, monkeypatch):
+    import pyarrow.parquet as pq
+
+    cases, res = _cases(4), tmp_path / "r.parquet"
+    real = pq.write_table
+    calls: list[int] = []
+
+    def failing(table, where, **kw):
+        calls.append(1)
+        if len(calls) == 3:  # the third case: half a file, then the disk is full
+            where.write(b"PAR1" + b"\0" * 40)
+            raise OSError(28, "No space left on device")
+        return real(table, where, **kw)
+
+    monkeypatch.setattr(pq, "write_table", failing)
+    with pytest.raises(OSError, match="No space"):
+        sw.run_sweep(cases, res, runner=cheap_runner, progress=False)
+    monkeypatch.setattr(pq, "write_table", real)
+    assert len(_parts(res)) == 2
+    assert [p.name for p in res.iterdir() if p.name.startswith(".")] == []  # no leftover
+    assert len(sw.read_results(res)[0]) == 2
+    assert len(sw.run_sweep(cases, res, runner=cheap_runner, progress=False)) == 4
+
+
+def test_a_damaged_part_is_reported_and_its_case_runs_again(tmp_path):
+    cases, res = _cases(4), tmp_path / "r.parquet"
+    sw.run_sweep(cases, res, runner=cheap_runner, progress=False)
+    bad = _parts(res)[1]
+    data = bad.read_bytes()
+    bad.write_bytes(data[: len(data) // 2])  # e.g. lost by a power cut after the rename
+    leftover = res / f".{_parts(res)[0].name}.x1.tmp"  # an interrupted write
+    leftover.write_bytes(b"PAR1")
+    with pytest.raises(sw.SweepError, match=f"1 damaged part.*{bad.name}"):
+        sw.read_results(res)
+    seen: list[str] = []
+
+    def counting(case, options):
+        seen.append(case.key)
+        return cheap_runner(case, options)
+
+    with pytest.warns(UserWarning, match="damaged part"):
+        df = sw.run_sweep(cases, res, runner=counting, progress=False)
+    assert len(seen) == 1 and len(df) == 4  # only the damaged part's case ran again
+    assert not leftover.exists() and (res / f"_damaged-{bad.name}").is_file()
+    rows, _ = sw.read_results(res)
+    assert list(rows["case"]) == [c.key for c in cases]
+
+
+def test_a_part_of_another_sweep_is_refused(tmp_path):
+    a, b = tmp_path / "a", tmp_path / "b"
+    sw.run_sweep(_cases(2), a, runner=cheap_runner, progress=False)
+    sw.run_sweep(_cases(3), b, runner=cheap_runner, progress=False)
+    stray = _parts(b)[2]
+    (a / stray.name).write_bytes(stray.read_bytes())
+    with pytest.raises(sw.SweepError, match="different sweep definition"):
+        sw.read_results(a)
+    with pytest.raises(sw.SweepError, match="different sweep definition"):
+        sw.run_sweep(_cases(2), a, runner=cheap_runner, progress=False)
+
+
+def test_a_results_file_of_the_earlier_format_is_converted(tmp_path):
+    import pyarrow as pa
+    import pyarrow.parquet as pq
+
+    cases, res = _cases(3), tmp_path / "old.parquet"
+    digest = sw.sweep_hash(cases, sw.SweepOptions())
+    rows = [cheap_runner(c, sw.SweepOptions()) for c in cases[:2]]
+    table = pa.Table.from_pylist(rows)
+    table = table.replace_schema_metadata({sw.META_KEY: digest.encode()})
+    pq.write_table(table, res)
+    assert sw.check_results(res, cases, sw.SweepOptions()) == 2
+    seen: list[str] = []
+
+    def counting(case, options):
+        seen.append(case.key)
+        return cheap_runner(case, options)
+
+    df = sw.run_sweep(cases, res, runner=counting, progress=False)
+    assert seen == [cases[2].key] and len(df) == 3 and res.is_dir()
+    assert [p.name for p in tmp_path.iterdir()] == ["old.parquet"]  # nothing left beside
+
+
+# ------------------------------------------------------------------------ progress bar
+def _counts(text: str, total: int) -> list[int]:
+    """The case counts a text bar showed, in order (a redraw of the same count once)."""
+    out: list[int] = []
+    for m in re.findall(rf"(\d+)/{total} ", text):
+        if not out or out[-1] != int(m):
+            out.append(int(m))
+    return out
+
+
+def test_the_progress_bar_counts_cases_and_resumed_ones(tmp_path, capsys):
+    cases, res = _cases(5), tmp_path / "r.parquet"
+    ran: list[str] = []
+
+    def interrupted(case, options):
+        if len(ran) == 2:
+            raise Interrupt
+        ran.append(case.key)
+        return cheap_runner(case, options)
+
+    with pytest.raises(Interrupt):
+        sw.run_sweep(cases, res, runner=interrupted)
+    err = capsys.readouterr().err
+    assert _counts(err, 5) == [0, 1, 2] and "case" in err
+    sw.run_sweep(cases, res, runner=cheap_runner)  # resumed: starts at 2 of 5
+    out, err = capsys.readouterr()
+    assert _counts(err, 5) == [2, 3, 4, 5] and out == ""
+    sw.run_sweep(cases, res, runner=cheap_runner)  # finished: 5/5 at once
+    assert _counts(capsys.readouterr().err, 5) == [5]
+
+
+def test_progress_false_prints_nothing(tmp_path, capsys):
+    sw.run_sweep(_cases(3), tmp_path / "r", runner=cheap_runner, progress=False)
+    assert capsys.readouterr() == ("", "")
+    sw.run_sweep(_cases(3), tmp_path / "s", runner=cheap_runner, progress=None)
+    assert capsys.readouterr() == ("", "")
 
 
 def test_a_failing_case_is_recorded_and_the_sweep_goes_on(tmp_path):
@@ -228,11 +395,13 @@ def test_cli_sweep_runs_and_resumes(tmp_path, capsys, monkeypatch):
     res = str(tmp_path / "r.parquet")
     args = ["sweep", str(SAT), "--results", res, "--set", "mass.ixx=1000,2000", "--points", "3"]
     assert main(args) == 0
-    out = capsys.readouterr().out
-    assert "2/2 cases" in out and "robust" in out
+    out, err = capsys.readouterr()
+    assert "robust" in out and "(2 cases)" in out
+    assert _counts(err, 2)[-1] == 2  # the bar, on stderr
     assert len(sw.read_results(res)[0]) == 2
-    assert main(args) == 0
-    assert "2/2 cases" in capsys.readouterr().out
+    assert main([*args, "--no-progress"]) == 0
+    out, err = capsys.readouterr()
+    assert "resuming: 2 of 2 cases" in out and _counts(err, 2) == []
     assert main([*args[:-1], "4"]) == 2  # another definition (grid) on the same file
 
 
@@ -250,10 +419,12 @@ def cluster():
     cloudpickle.unregister_pickle_by_value(sys.modules[__name__])
 
 
-def test_dask_sweep_matches_serial(cluster, tmp_path):
+def test_dask_sweep_matches_serial(cluster, tmp_path, capsys):
     cases = _cases(4)
-    serial = sw.run_sweep(cases, tmp_path / "a.parquet", runner=cheap_runner)
+    serial = sw.run_sweep(cases, tmp_path / "a.parquet", runner=cheap_runner, progress=False)
+    capsys.readouterr()
     dist = sw.run_sweep(cases, tmp_path / "b.parquet", runner=cheap_runner, client=cluster)
+    assert _counts(capsys.readouterr().err, 4) == [0, 1, 2, 3, 4]  # the bar, as futures finish
     cols = ["case", "critical_frequency_rad_s", "verdict"]
     assert dist[cols].equals(serial[cols])
 
