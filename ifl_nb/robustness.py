@@ -342,6 +342,7 @@ def analyse(
     omega: np.ndarray | Mapping[str, np.ndarray] | None = None,
     complex_mu: bool = True,
     certify: bool = True,
+    mu_options: Mapping[str, Any] | None = None,
     progress: Progress | None = None,
     **ifl_options: Any,
 ) -> RobustnessAnalysis:
@@ -372,6 +373,10 @@ def analyse(
         ``certify``: the results' ``intervals`` and ``axis_certified``): no peak can hide
         between grid points.  False: the bounds hold on the grid (plus its refined peaks
         and ω = 0) only.
+    mu_options : mapping, optional
+        Keyword arguments of :func:`ifl_nb.mu.robust_stability` over the example's
+        ``mu_options`` (e.g. ``cert_tol``, ``grid_accuracy``, ``refine``); ``certify`` is
+        the argument above.
     progress : callable, optional
         ``progress(fraction, message)``, fraction from 0 to 1.
     **ifl_options
@@ -389,6 +394,8 @@ def analyse(
         if progress is not None:
             progress(f, msg)
 
+    if mu_options is not None and "certify" in mu_options:
+        raise ValueError("analyse: give certify=True/False, not mu_options['certify']")
     timings: dict[str, float] = {}
     inp, veh, path = _resolve(source, vehicle, uncertainties, modes)
     example = find_example(veh)
@@ -440,6 +447,7 @@ def analyse(
             step(lo, f"{name}: real mu on {om.size} frequencies")
             hook_opts = getattr(example, "mu_options", None) if example is not None else None
             mu_kw = dict(hook_opts(t11)) if hook_opts is not None else {}
+            mu_kw.update(mu_options or {})
             if certify:
                 mu_kw["certify"] = True
             part.real = robust_stability(t11, blk, om, **mu_kw)

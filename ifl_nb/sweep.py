@@ -136,23 +136,49 @@ class SweepOptions:
     Attributes
     ----------
     omega : tuple of float or None
-        μ frequency grid, rad/s (None: the example's grid).
+        μ frequency grid, rad/s (None: the example's grid).  With ``certify`` the upper
+        bound holds on the whole frequency axis whatever the grid; the grid only seeds it.
     complex_mu : bool
         Also compute complex μ (not in the row; costs time).
     ifl_options : dict
         Passed to :func:`ifl_nb.ifl.uncertainty_model`.
+    certify : bool
+        Certify the μ upper bound on the whole frequency axis (default True;
+        :func:`ifl_nb.robustness.analyse`).  False: the bounds hold on the evaluated
+        frequencies only.
+    mu_options : dict
+        Keyword arguments of :func:`ifl_nb.mu.robust_stability` (``cert_tol``,
+        ``grid_accuracy``, ``refine``...), over the example's.  A coarse look can trade
+        tightness for time, e.g. ``{"cert_tol": 0.05, "refine": False}``: a looser
+        certified upper bound and no crossing search for a better lower bound.
     """
 
     omega: tuple[float, ...] | None = None
     complex_mu: bool = False
     ifl_options: dict[str, Any] = field(default_factory=dict)
+    certify: bool = True
+    mu_options: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        if "certify" in self.mu_options:
+            raise SweepError("SweepOptions: give certify=True/False, not mu_options['certify']")
+        if not isinstance(self.certify, bool):
+            raise SweepError(f"SweepOptions: certify must be True or False, got {self.certify!r}")
 
     def as_json(self) -> dict[str, Any]:
-        return {
+        """The options as JSON data (for the sweep definition hash; the options added
+        later appear only when they differ from their defaults, so the hash of an earlier
+        sweep is unchanged)."""
+        out: dict[str, Any] = {
             "omega": None if self.omega is None else [float(w) for w in self.omega],
             "complex_mu": bool(self.complex_mu),
             "ifl_options": {k: repr(v) for k, v in sorted(self.ifl_options.items())},
         }
+        if not self.certify:
+            out["certify"] = False
+        if self.mu_options:
+            out["mu_options"] = {k: repr(v) for k, v in sorted(self.mu_options.items())}
+        return out
 
 
 # ------------------------------------------------------------------------ field paths
@@ -478,6 +504,8 @@ def run_case(case: Case, options: SweepOptions) -> dict[str, Any]:
                 controller=ctrl,
                 omega=omega,
                 complex_mu=options.complex_mu,
+                certify=options.certify,
+                mu_options=options.mu_options,
                 **options.ifl_options,
             )
         parts = list(a.parts.values())
