@@ -357,6 +357,52 @@ def test_one_real_analysis_case(tmp_path):
     assert row["seconds"] > 0
 
 
+#: A cheap look at the CMG spacecraft (63 real parameters): one μ frequency, no whole-axis
+#: certificate, no crossing search; both ways below use the same options.
+CMG_CHEAP = sw.SweepOptions(omega=(1.0,), certify=False, mu_options={"refine": False})
+
+
+def test_a_cmg_case_through_the_sweep_agrees_with_a_direct_analysis(tmp_path):
+    from ifl_nb.robustness import analyse
+
+    (case,) = sw.list_cases(CMG, [{"cmgs[2].delta0": 60.0}])
+    df = sw.run_sweep([case], tmp_path / "r", options=CMG_CHEAP, progress=False)
+    row = df.iloc[0]
+    assert row["error"] == "", row["error"]
+    path = tmp_path / "case.Inp"
+    path.write_text(case.text, encoding="utf-8")
+    inp = parse_inp(case.text)
+    assert [c.delta0 for c in inp.vehicle(case.vehicle).cmgs] == [0.0, 0.0, 60.0, 0.0]
+    a = analyse(
+        path, case.vehicle, omega=np.array([1.0]), complex_mu=False, certify=False,
+        mu_options={"refine": False},
+    )  # fmt: skip
+    (part,) = a.parts.values()
+    assert row["pairs"] == a.n_pairs > 50 and row["verdict"] == a.verdict
+    assert row["worst_part"] == part.name
+    assert row["mu_upper"] == pytest.approx(part.real.mu_upper, rel=1e-9)
+    assert row["mu_lower"] == pytest.approx(part.real.mu_lower, rel=1e-9)
+    assert row["margin_lower"] == pytest.approx(part.real.margin_lower, rel=1e-9)
+    assert row["critical_frequency_rad_s"] == pytest.approx(part.real.critical_frequency)
+    assert 0 < row["mu_lower"] <= row["mu_upper"]
+
+
+def test_the_analysis_options_are_checked_and_change_the_definition():
+    from ifl_nb.robustness import analyse
+
+    with pytest.raises(ValueError, match="not mu_options"):
+        analyse(CMG, mu_options={"certify": False})
+    with pytest.raises(sw.SweepError, match="not mu_options"):
+        sw.SweepOptions(mu_options={"certify": True})
+    with pytest.raises(sw.SweepError, match="certify must be True or False"):
+        sw.SweepOptions(certify="no")
+    cases = _cases(1)
+    base = sw.sweep_hash(cases, sw.SweepOptions())
+    assert sw.SweepOptions().as_json() == {"omega": None, "complex_mu": False, "ifl_options": {}}
+    assert sw.sweep_hash(cases, sw.SweepOptions(certify=False)) != base
+    assert sw.sweep_hash(cases, sw.SweepOptions(mu_options={"cert_tol": 0.05})) != base
+
+
 def test_plots(tmp_path):
     import matplotlib
 
