@@ -675,7 +675,7 @@ def _scan(folder: Path) -> _Folder:
     expected = {_part_name(k, digest): k for k in keys}
     files = sorted(folder.iterdir())
     parts = [f for f in files if f.name.startswith(PART_PREFIX) and f.suffix == ".parquet"]
-    leftovers = [f for f in files if f.name.startswith("." + PART_PREFIX) and f.suffix == ".tmp"]
+    leftovers = [f for f in files if f.name.startswith(".") and f.suffix == ".tmp"]
     foreign = [f for f in parts if f.name not in expected]
     known = [f for f in parts if f.name in expected]
     rows: list[dict[str, Any]] = []
