@@ -669,7 +669,7 @@ def _read_meta(folder: Path) -> dict[str, Any]:
 def _scan(folder: Path) -> _Folder:
     """Read a results folder: the fast path reads every part as one dataset; when that
     fails or disagrees with the part names, every part is read alone to find the bad ones."""
-    pa, pq = _need_pyarrow()
+    _, pq = _need_pyarrow()
     meta = _read_meta(folder)
     digest, keys, varied = meta["definition"], meta["cases"], meta["varied"]
     expected = {_part_name(k, digest): k for k in keys}

@@ -362,6 +362,7 @@ def test_one_real_analysis_case(tmp_path):
 CMG_CHEAP = sw.SweepOptions(omega=(1.0,), certify=False, mu_options={"refine": False})
 
 
+@pytest.mark.slow  # two analyses of 63 real parameters: ~7 s each on a shared core
 def test_a_cmg_case_through_the_sweep_agrees_with_a_direct_analysis(tmp_path):
     from ifl_nb.robustness import analyse
 
