@@ -65,7 +65,7 @@ def main() -> None:
     print(f"{args.workers} workers: {t_dask:.1f} s; load {os.getloadavg()}")
     print(f"speed-up {t_serial / t_dask:.2f}x; errors {errors}")
     print(f"per case: {per_case:.2f} s serial, {per_case_dask:.2f} s on a worker")
-    print(f"scheduling overhead per case: {overhead:.3f} s (incl. results-file writes)")
+    print(f"scheduling overhead per case: {overhead:.3f} s (incl. the results-part writes)")
     for n in (2, 8, 32, 128):
         hours = 10_000 * (per_case + max(overhead, 0.0)) / n / 3600
         print(f"projection: 10,000 cases on {n:3d} workers ~ {hours:.1f} h")

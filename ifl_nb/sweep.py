@@ -99,7 +99,7 @@ Runner = Callable[["Case", "SweepOptions"], dict[str, Any]]
 
 
 class SweepError(ValueError):
-    """Bad sweep input (unknown field, value out of range, unusable results file...),
+    """Bad sweep input (unknown field, value out of range, unusable results path...),
     raised before any case runs."""
 
 
