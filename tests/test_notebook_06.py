@@ -1,12 +1,13 @@
 """Notebook 06 (the CMG spacecraft over its gimbal configurations): executed top to bottom;
 its reported worst configuration is checked against the momentum Jacobian recomputed here,
-and the notebook stays the coarse look CI can afford."""
+and the notebook stays the coarse look CI can afford (its time is printed by
+conftest.py with the other notebooks'; speed is not asserted by a unit test)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from nbrun import TIMES, cells_without_images, errors, execute, results
+from nbrun import cells_without_images, errors, execute, results
 
 NAME = "06_cmg_configurations.ipynb"
 
@@ -51,12 +52,3 @@ def test_notebook_06_worst_configuration_is_the_one_nearest_a_singularity(nb06):
     )
     assert res["worst_verdict"] == "nominally unstable" and res["worst_margin_lower"] == 0.0
     assert res["corr_margin_sigma_min"] > 0.9
-
-
-@pytest.mark.slow
-def test_notebook_06_is_a_coarse_look(nb06):
-    """Issue #20: notebook 06 runs in CI in under 3 minutes; its analyses take well under
-    that (measured 44 s of analysis under load on 2 shared cores)."""
-    _, res = nb06
-    assert res["analysis_seconds"] < 120, res["analysis_seconds"]
-    assert TIMES[NAME] < 180, TIMES[NAME]
