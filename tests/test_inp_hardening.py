@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import dataclasses
 import re
 import warnings
 from pathlib import Path
@@ -90,6 +91,22 @@ def test_extreme_modal_values_are_vehicle_model_errors(shuttle, field, value, wo
     with pytest.raises(VehicleModelError, match=re.escape(words)) as ei:
         linear_vehicle(v, modes=m)
     assert m.title in str(ei.value)
+
+
+@pytest.mark.parametrize(
+    ("value", "words"), [(float("nan"), "= nan is not a finite number"), (1e300, "is beyond")]
+)
+def test_a_bad_mode_shape_number_is_named_by_its_path(shuttle, value, words):
+    """The mode shapes are checked by a fast vectorised pass; a bad number still gets the
+    message naming its mode, node group, row and component."""
+    v = shuttle.vehicle(SHUTTLE)
+    m = copy.deepcopy(shuttle.modes(v.modal_title))
+    group, rows = next((g, r) for g, r in m.modes[2].nodes.items() if r)
+    row = rows[-1]
+    rows[-1] = dataclasses.replace(row, sigma=(row.sigma[0], value, row.sigma[2]))
+    path = f"modes[3].nodes.{group}[{len(rows)}].sigma[1]"
+    with pytest.raises(VehicleModelError, match=re.escape(path) + ".*" + re.escape(words)):
+        linear_vehicle(v, modes=m)
 
 
 def test_a_non_finite_model_is_refused_naming_the_extreme_fields(monkeypatch):

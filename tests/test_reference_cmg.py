@@ -190,7 +190,16 @@ def test_verdict_robust_with_the_seed_structure():
     example's grid (every lightly damped closed-loop mode, omega = 0 included)."""
     from ifl_nb.robustness import analyse
 
-    a = analyse(data_path(cm.DATA_FILE), complex_mu=False)
+    # the whole-axis certificate chooses its own frequencies: started from two points, 5 %
+    # above the solved points and without the local peak search, the claim is the same
+    # (μ certified below 1 for every ω) at a fourteenth of the cost of the example's default
+    # (notebook 04 and its test run the default)
+    a = analyse(
+        data_path(cm.DATA_FILE),
+        complex_mu=False,
+        omega=np.array([1.0, 500.0]),
+        mu_options={"cert_tol": 0.05, "refine": False},
+    )
     part = a.parts["coupled"]
     assert a.n_pairs == 63 and part.nominally_stable
     assert part.real.mu_upper < 1 and a.verdict == "robust"

@@ -220,7 +220,14 @@ def analysis():
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return analyse(data_path(sh.DATA_FILE), rtol=sh.RTOL)
+        # a coarser certificate (5 % above the solved points, no local peak search) keeps the
+        # claim the same (the whole-axis upper bound is certified below 1) at a fifth of the
+        # cost; notebook 02 and its test run the default options
+        return analyse(
+            data_path(sh.DATA_FILE),
+            rtol=sh.RTOL,
+            mu_options={"cert_tol": 0.05, "refine": False},
+        )
 
 
 @pytest.mark.slow

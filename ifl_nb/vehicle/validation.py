@@ -115,12 +115,35 @@ def _check_scales(veh: VehicleDataset, modes: ModalDataset | None) -> None:
     if modes is None or veh.n_modes <= 0:
         return
     for j, mode in enumerate(modes.modes[: veh.n_modes], 1):
+        if _mode_numbers_fine(mode):
+            continue
         for path, x in numeric_fields(mode, f"modes[{j}]"):
             positive = path.endswith("generalized_mass")
             if (msg := _scale_problem(path, x, positive)) is not None:
                 raise VehicleModelError(
                     f"modal dataset {modes.title!r} (for vehicle {veh.title!r}): {msg}"
                 )
+
+
+def _mode_numbers_fine(mode) -> bool:
+    """Fast test that every number of a flex mode passes :func:`_scale_problem` (the
+    mode shapes are thousands of numbers; the walk by field path, which names the
+    offending one, runs only when this fails)."""
+    try:
+        vals = [float(mode.frequency), float(mode.damping), float(mode.generalized_mass)]
+        for rows in mode.nodes.values():
+            for r in rows:
+                vals.extend(r.phi)
+                vals.extend(r.sigma)
+        x = np.asarray(vals, dtype=float)
+    except (TypeError, ValueError, AttributeError):
+        return False  # let the walk by field path say what is wrong
+    gm = x[2]
+    return bool(
+        np.all(np.isfinite(x))
+        and np.all(np.abs(x) <= MAX_MAGNITUDE)
+        and not (0 < gm < MIN_POSITIVE)
+    )
 
 
 def _check_options(veh: VehicleDataset) -> None:
