@@ -20,6 +20,7 @@ from ifl_nb.inp import parse_inp
 ROOT = Path(__file__).resolve().parent.parent
 CMG = ROOT / "data" / "FlexSc_4CMG.Inp"
 SAT = ROOT / "data" / "Satellite_RW.Inp"
+LB = ROOT / "data" / "Lifting_Body.Inp"
 
 
 def cheap_runner(case: sw.Case, options: sw.SweepOptions) -> dict:
@@ -346,7 +347,8 @@ def test_a_failing_case_is_recorded_and_the_sweep_goes_on(tmp_path):
 
 @pytest.mark.slow
 def test_one_real_analysis_case(tmp_path):
-    (case,) = sw.list_cases(SAT, [{"uncertainty.scale": 1.0}])
+    # the lifting body: the cheapest whole analysis of the four (two parts, 35 pairs)
+    (case,) = sw.list_cases(LB, [{"uncertainty.scale": 1.0}])
     opts = sw.SweepOptions(omega=tuple(np.logspace(-1, 1, 3)))
     df = sw.run_sweep([case], tmp_path / "r.parquet", options=opts)
     row = df.iloc[0]
