@@ -152,6 +152,34 @@ class SaveResult:
     path: Path | None = None
 
 
+@dataclass(frozen=True)
+class ModelFiles:
+    """Outcome of `UncertaintyEditor.write_model` (the Run's optional Flixan output).
+
+    ok : both files were written;  message : what was written where, or why not;
+    systems_file : the systems file (``<stem of the .Inp>.Qdr``);  mfile : the MATLAB
+    function m-file;  title : the system's title in the systems file;  function_name : the
+    m-file's function name.
+    """
+
+    ok: bool
+    message: str
+    systems_file: Path | None = None
+    mfile: Path | None = None
+    title: str = ""
+    function_name: str = ""
+
+
+def matlab_name(text: str, fallback: str = "Vehicle") -> str:
+    """A MATLAB identifier made of ``text`` (letters, digits and ``_``; starts with a
+    letter; at most 63 characters): ``"Lifting_Body"`` -> ``"Lifting_Body"``,
+    ``"4CMG sat"`` -> ``"V4CMG_sat"``."""
+    name = re.sub(r"[^A-Za-z0-9_]+", "_", str(text)).strip("_") or fallback
+    if not name[0].isalpha():
+        name = "V" + name
+    return name[:63]
+
+
 @dataclass
 class RunResult:
     """Outcome of `UncertaintyEditor.run`.
@@ -765,6 +793,8 @@ class UncertaintyEditor:
         progress: Callable[[float, str], None] | None = None,
         *,
         omega: Iterable[float] | None = None,
+        on_point: Callable[[str, str, float, float, float], None] | None = None,
+        on_loops: Callable[[Any, dict[str, Any]], None] | None = None,
     ) -> RunResult:
         """Analyse the committed set ("Run"): :func:`ifl_nb.robustness.analyse` on the
         vehicle, this set and its modal data, plus the loop-at-a-time open-loop frequency
@@ -779,6 +809,11 @@ class UncertaintyEditor:
         ``RunResult.message`` (only `RunCancelled`, raised by ``progress`` or in the Run's
         thread when the user cancels, passes through).  Like `save`, it commits the pending
         values first (and refuses while a field holds a rejected text).
+
+        For live charts: ``on_point(part, kind, omega, upper, lower)`` is called as each μ
+        grid frequency is solved (`ifl_nb.robustness.analyse`'s ``on_point``), and
+        ``on_loops(loop_omega, loops)`` as soon as the loop-at-a-time responses are
+        computed (before the Run returns).  Neither changes the result.
         """
 
         def step(frac: float, msg: str) -> None:
@@ -799,14 +834,70 @@ class UncertaintyEditor:
             step(1.0, "no parameter varies")
             return RunResult(False, "no parameter varies: enter some variations first")
         try:
-            result = self._run(step, omega)
+            result = self._run(step, omega, on_point, on_loops)
         except Exception as exc:  # reported in the dialog, not raised into the event loop
             step(1.0, "run failed")
             return RunResult(False, f"run failed: {type(exc).__name__}: {exc}")
         self._notify("run")
         return result
 
-    def _run(self, step: Callable[[float, str], None], omega) -> RunResult:
+    def model_folder(self) -> Path | None:
+        """Default folder of the Run's systems file and m-file: the ``.Inp`` file's (None
+        for a set that has no file)."""
+        p = self.path
+        return None if p is None else p.resolve().parent
+
+    def write_model(self, result: RunResult, folder: str | Path | None = None) -> ModelFiles:
+        """Write the uncertain (IFL-augmented) model of a Run as Flixan's Run does: to the
+        systems file ``<folder>/<stem of the .Inp>.Qdr`` (the system titled as the vehicle
+        replaced, others kept; `ifl_nb.systems.write_system`) and to the MATLAB function
+        m-file ``<folder>/<stem>_<pairs>Unc.m`` (`ifl_nb.systems.write_mfile`).
+
+        ``folder`` defaults to the ``.Inp`` file's (`model_folder`); it is created when
+        missing.  Never raises for a file-system problem or an unreadable systems file:
+        the result says what failed (``ok`` False), nothing is half written (atomic
+        writes; the m-file is written only after the systems file).
+        """
+        from ifl_nb.systems import SystemRecord, write_mfile, write_system
+
+        if not result.ok or result.plant is None:
+            return ModelFiles(False, "no model written: the Run gave no model")
+        if folder is None or not str(folder).strip():
+            folder = self.model_folder()
+            if folder is None:
+                return ModelFiles(False, "no model written: choose a folder (the set has no file)")
+        folder = Path(str(folder).strip()).expanduser()
+        plant = result.plant
+        stem = self.path.stem if self.path is not None else "Vehicle"
+        title = self.vehicle.title
+        func = matlab_name(f"{stem}_{plant.n_pairs}Unc")
+        comments = [f"! Uncertainties: {self.dataset.title}", "! written by the dialog's Run"]
+        record = SystemRecord.from_statespace(
+            plant.augmented, title, n_pairs=plant.n_pairs, comments=comments
+        )
+        qdr = folder / f"{stem}.Qdr"
+        mfile = folder / f"{func}.m"
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            write_system(qdr, record)
+            write_mfile(mfile, record, func)
+        except (OSError, ValueError) as exc:  # SystemsFileError is a ValueError
+            why = exc.strerror if isinstance(exc, OSError) and exc.strerror else str(exc)
+            return ModelFiles(
+                False,
+                f"could not write the model to {folder}: {why}",
+                title=title,
+                function_name=func,
+            )
+        nu, ny, nx = record.shape
+        msg = (
+            f"uncertain model ({nx} states, {nu - plant.n_pairs} + {plant.n_pairs} inputs, "
+            f"{ny - plant.n_pairs} + {plant.n_pairs} outputs) written to {qdr} "
+            f"(system {title!r}) and {mfile}"
+        )
+        return ModelFiles(True, msg, qdr, mfile, title, func)
+
+    def _run(self, step: Callable[[float, str], None], omega, on_point, on_loops) -> RunResult:
         import numpy as np
 
         from ifl_nb.frequency import freqresp
@@ -819,6 +910,7 @@ class UncertaintyEditor:
             modes=self.modes,
             omega=om,
             progress=lambda f, m: step(0.9 * f, m),
+            on_point=on_point,
         )
         step(0.9, "loop transfers for the Nichols and Bode charts")
         grid = np.concatenate([p.omega for p in an.parts.values()])
@@ -830,6 +922,8 @@ class UncertaintyEditor:
         for name in ctrl.loops:
             lt = ctrl.open_loop(an.plant.nominal, name)
             loops[name] = freqresp(lt, loop_omega)[:, 0, 0]
+        if on_loops is not None:
+            on_loops(loop_omega, loops)
         step(1.0, "done")
         closed = ctrl.close(an.plant)
         return RunResult(

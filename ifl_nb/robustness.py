@@ -303,6 +303,13 @@ def _scaled(progress: Progress | None, lo: float, hi: float, label: str) -> Prog
     return lambda f, msg: progress(lo + (hi - lo) * f, f"{label}: {msg}")
 
 
+def _points(on_point: Callable | None, part: str, kind: str) -> dict[str, Any]:
+    """``robust_stability``'s ``on_point`` keyword for one part and kind ({} without one)."""
+    if on_point is None:
+        return {}
+    return {"on_point": lambda w, up, lo: on_point(part, kind, w, up, lo)}
+
+
 def _resolve(
     source: Any, vehicle: str | None, uncertainties: Any, modes: Any
 ) -> tuple[Any, Any, Path | None]:
@@ -343,6 +350,7 @@ def analyse(
     complex_mu: bool = True,
     certify: bool = True,
     progress: Progress | None = None,
+    on_point: Callable[[str, str, float, float, float], None] | None = None,
     **ifl_options: Any,
 ) -> RobustnessAnalysis:
     """Robust stability of a vehicle's control loop against its parameter uncertainties.
@@ -374,6 +382,10 @@ def analyse(
         and ω = 0) only.
     progress : callable, optional
         ``progress(fraction, message)``, fraction from 0 to 1.
+    on_point : callable, optional
+        ``on_point(part, kind, omega, upper, lower)`` as each grid frequency of a part's μ
+        is solved (``kind`` "real" or "complex"; ``robust_stability``'s ``on_point``), for
+        live charts.  Only observes: the analysis is the same with or without it.
     **ifl_options
         Passed to :func:`ifl_nb.ifl.uncertainty_model` (``trim``, ``vectors``, ``rtol``...).
 
@@ -442,10 +454,12 @@ def analyse(
             mu_kw = dict(hook_opts(t11)) if hook_opts is not None else {}
             if certify:
                 mu_kw["certify"] = True
-            part.real = robust_stability(t11, blk, om, **mu_kw)
+            part.real = robust_stability(t11, blk, om, **mu_kw, **_points(on_point, name, "real"))
             if complex_mu:
                 step(lo + 0.7 * (hi - lo), f"{name}: complex mu")
-                part.complex = robust_stability(t11, np.abs(blk), om, **mu_kw)
+                part.complex = robust_stability(
+                    t11, np.abs(blk), om, **mu_kw, **_points(on_point, name, "complex")
+                )
         part.seconds = time.perf_counter() - t0
         timings[name] = part.seconds
         parts[name] = part

@@ -10,9 +10,10 @@ import html
 from pathlib import Path
 
 import ipywidgets as w
+from ifl_nb.widgets.figures import LiveMuChart
 from ifl_nb.widgets.worker import BackgroundRun, RunState
 
-from ifl_nb.editor import TABS, RunResult, UncertaintyEditor, ValidationResult
+from ifl_nb.editor import TABS, ModelFiles, RunResult, UncertaintyEditor, ValidationResult
 
 #: Background of the read-only nominal fields (the seed's "light blue").
 NOMINAL_BACKGROUND = "#d6ecff"
@@ -158,6 +159,9 @@ class UncertaintyDialog:
         self.status_text = ""
         self.verdict_text = ""
         self.job: BackgroundRun | None = None
+        self._write_to: str | None = None
+        self.live: LiveMuChart | None = None
+        self.charts: dict[str, w.Image] = {}
 
         self.title = w.Text(
             value=editor.title,
@@ -229,6 +233,26 @@ class UncertaintyDialog:
         self.exit_confirm.add_class("ifl-exit-confirm")
         self.output = w.VBox([])
         self.output.add_class("ifl-output")
+        # Flixan's Run output: the uncertain model to a systems file and an m-file
+        folder = editor.model_folder()
+        self.write_model = w.Checkbox(
+            value=False,
+            description="Also write the uncertain model to a systems file (.Qdr) and an m-file",
+            indent=False,
+            layout=w.Layout(width="auto"),
+        )
+        self.write_model.add_class("ifl-write-model")
+        self.model_folder = w.Text(
+            value="" if folder is None else str(folder),
+            placeholder="folder of the systems file and the m-file",
+            description="in folder",
+            style={"description_width": "initial"},
+            layout=w.Layout(width="520px"),
+        )
+        self.model_folder.add_class("ifl-model-folder")
+        self.model_message = w.HTML(value="")
+        self.model_message.add_class("ifl-model-files")
+        self.last_files: ModelFiles | None = None
 
         self.widget = w.VBox(
             [
@@ -237,10 +261,12 @@ class UncertaintyDialog:
                 checks,
                 self.tab,
                 w.HBox(list(self.buttons.values())),
+                w.HBox([self.write_model, self.model_folder]),
                 self.exit_confirm,
                 w.HBox([self.progress, self.cancel, self.progress_text]),
                 self.status,
                 self.verdict,
+                self.model_message,
                 self.text,
                 self.apply,
                 self.output,
@@ -458,7 +484,9 @@ class UncertaintyDialog:
         self._say("")
         self._set_verdict("", True)
         self.output.children = []
+        self.model_message.value = ""
         self.last_run = None
+        self.last_files = None
         refused = self.editor.refusal("run")
         if refused:
             self._finish(RunResult(False, refused))
@@ -471,8 +499,20 @@ class UncertaintyDialog:
         self.cancel.disabled = False
         self.cancel.layout.display = None
         ed, omega = self.editor, self.omega
+        # the output option as it is when Run is pressed
+        self._write_to = self.model_folder.value if self.write_model.value else None
+        # the charts of this Run, drawn as the results come (updated in place at the end)
+        self.live = LiveMuChart()
+        self.charts = {}
+        for name in ("mu", "nichols", "bode"):
+            img = w.Image(format="png", layout=w.Layout(max_width="700px", display="none"))
+            img.add_class("ifl-plot-" + name)
+            self.charts[name] = img
+        self.output.children = list(self.charts.values())
         self.job = BackgroundRun(
-            lambda progress: ed.run(progress=progress, omega=omega),
+            lambda progress: ed.run(
+                progress=progress, omega=omega, on_point=self._point, on_loops=self._loops
+            ),
             on_progress=self._show_progress,
             on_done=self._run_done,
             prepare=_import_analysis,
@@ -488,6 +528,30 @@ class UncertaintyDialog:
         self.progress_text.value = "cancelling"
         self.job.cancel()
 
+    def _point(self, part: str, kind: str, omega: float, upper: float, lower: float) -> None:
+        """A μ frequency solved (worker thread): the live μ chart grows."""
+        try:
+            png = self.live.add(part, kind, omega, upper, lower)
+            if png is not None:
+                _show_image(self.charts["mu"], png)
+        except Exception:  # noqa: S110 - a failing chart must not stop the Run
+            pass
+
+    def _loops(self, loop_omega, loops) -> None:
+        """The loop-at-a-time responses computed (worker thread): Nichols and Bode now."""
+        from types import SimpleNamespace
+
+        from ifl_nb.widgets.figures import bode_figure, nichols_figure, png_of
+
+        if not loops:
+            return
+        try:
+            run = SimpleNamespace(loops=loops, loop_omega=loop_omega)
+            _show_image(self.charts["nichols"], png_of(nichols_figure(run)))
+            _show_image(self.charts["bode"], png_of(bode_figure(run)))
+        except Exception:  # noqa: S110 - a failing chart must not stop the Run
+            pass
+
     def _show_progress(self, state: RunState) -> None:
         self.progress.value = state.fraction
         self.progress_text.value = state.text
@@ -501,7 +565,15 @@ class UncertaintyDialog:
             result = RunResult(False, f"run failed: {type(job.error).__name__}: {job.error}")
         else:
             result = job.result
+            if result.ok and self._write_to is not None:
+                self._show_files(self.editor.write_model(result, self._write_to))
         self._finish(result)
+
+    def _show_files(self, files: ModelFiles) -> None:
+        self.last_files = files
+        color = "#1b5e20" if files.ok else "#b00020"
+        text = html.escape(files.message, quote=False)
+        self.model_message.value = f'<span style="color:{color}">{text}</span>'
 
     def _finish(self, result: RunResult) -> None:
         self.last_run = result
@@ -512,7 +584,7 @@ class UncertaintyDialog:
             except Exception as exc:  # the verdict line must not hide the result
                 line = f"(no verdict line: {type(exc).__name__}: {exc})"
             self._set_verdict(line, result.verdict == "robust")
-        self.output.children = _result_widgets(result)
+        self.output.children = _result_widgets(result, self.charts)
         self.progress.layout.display = "none"
         self.progress_text.value = ""
         self.cancel.layout.display = "none"
@@ -541,16 +613,26 @@ def _import_analysis() -> None:
     example_modules()
 
 
-def _result_widgets(result) -> list[w.Widget]:
-    """The run's report: its message, then the μ, Nichols and Bode charts as images."""
+def _show_image(img: w.Image, png: bytes) -> None:
+    img.value = png
+    img.layout.display = None
+
+
+def _result_widgets(result, charts: dict[str, w.Image] | None = None) -> list[w.Widget]:
+    """The run's report: its message, then the μ, Nichols and Bode charts as images (the
+    live charts' Image widgets, given, updated in place with the final charts)."""
     out: list[w.Widget] = [w.HTML(f"<pre>{html.escape(result.message)}</pre>")]
     if not result.ok:
         return out
     from ifl_nb.widgets.figures import run_pngs
 
+    charts = charts or {}
     for name, png in run_pngs(result).items():
-        img = w.Image(value=png, format="png", layout=w.Layout(max_width="700px"))
-        img.add_class("ifl-plot-" + name)
+        img = charts.get(name)
+        if img is None:
+            img = w.Image(format="png", layout=w.Layout(max_width="700px"))
+            img.add_class("ifl-plot-" + name)
+        _show_image(img, png)
         out.append(img)
     return out
 

@@ -6,15 +6,21 @@ Kept apart from the dialog so that the charts can be made (and tested) without w
 from __future__ import annotations
 
 import io
+import threading
+import time
 from typing import Any
 
 import numpy as np
 
 
-def _png(fig) -> bytes:
+def png_of(fig) -> bytes:
+    """PNG bytes of a matplotlib figure (80 dpi, as the dialog shows its charts)."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=80)
     return buf.getvalue()
+
+
+_png = png_of
 
 
 def _figure(**kw):
@@ -79,3 +85,71 @@ def run_pngs(run: Any) -> dict[str, bytes]:
         out["nichols"] = _png(nichols_figure(run))
         out["bode"] = _png(bode_figure(run))
     return out
+
+
+class LiveMuChart:
+    """The μ chart of a Run while it works: the points of every part and kind (real,
+    complex Δ; upper and lower bounds) as the frequencies are solved, on the notebooks'
+    log axes with the μ = 1 line (:func:`ifl_nb.plots.plot_mu`, one axes per part).
+
+    `add` may be called from any thread (the Run's worker); it returns a new PNG at most
+    every ``min_interval`` seconds (None otherwise), `png` draws the points so far.
+
+    Parameters
+    ----------
+    min_interval : seconds between two drawings made by `add`.
+    """
+
+    def __init__(self, min_interval: float = 0.5) -> None:
+        self.min_interval = float(min_interval)
+        self._lock = threading.Lock()
+        self._points: dict[str, dict[str, list[tuple[float, float, float]]]] = {}
+        self._last = -np.inf
+
+    @property
+    def n_points(self) -> int:
+        """Number of (part, kind, frequency) points received."""
+        with self._lock:
+            return sum(len(v) for kinds in self._points.values() for v in kinds.values())
+
+    def curves(self) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
+        """part -> {"real Δ" / "complex Δ": (omega, bounds (n, 2))}, sorted by frequency."""
+        with self._lock:
+            snap = {p: {k: list(v) for k, v in kinds.items()} for p, kinds in self._points.items()}
+        out: dict[str, dict[str, tuple[np.ndarray, np.ndarray]]] = {}
+        for part, kinds in snap.items():
+            out[part] = {}
+            for kind, pts in kinds.items():
+                arr = np.array(sorted(pts), dtype=float).reshape(-1, 3)
+                out[part][f"{kind} Δ"] = (arr[:, 0], arr[:, 1:])
+        return out
+
+    def add(self, part: str, kind: str, omega: float, upper: float, lower: float) -> bytes | None:
+        """Record one solved frequency; a PNG of the chart when it is time to redraw."""
+        with self._lock:
+            self._points.setdefault(part, {}).setdefault(kind, []).append(
+                (float(omega), float(upper), float(lower))
+            )
+            now = time.perf_counter()
+            if now - self._last < self.min_interval:
+                return None
+            self._last = now
+        return self.png()
+
+    def figure(self):
+        """The chart of the points so far (a matplotlib Figure)."""
+        from ifl_nb.plots import plot_mu
+
+        curves = self.curves()
+        fig = _figure(figsize=(7.5, 3.2 * max(len(curves), 1)))
+        axes = fig.subplots(max(len(curves), 1), 1, squeeze=False)[:, 0]
+        for ax, (part, cv) in zip(axes, curves.items(), strict=False):
+            n = sum(len(wb[0]) for wb in cv.values())
+            # a lower bound of 0 cannot sit on the log axis: drawn from its first positive
+            shown = {k: (wb[0], np.where(wb[1] > 0, wb[1], np.nan)) for k, wb in cv.items()}
+            plot_mu(shown, ax=ax, title=f"{part}: mu so far ({n} frequencies solved)")
+        return fig
+
+    def png(self) -> bytes:
+        """PNG of `figure`."""
+        return _png(self.figure())

@@ -427,6 +427,7 @@ def robust_stability(
     certify: bool = False,
     cert_tol: float = 1e-2,
     cert_max_points: int = 300,
+    on_point=None,
 ) -> RobustStabilityResult:
     """Robust stability of the closed loop T11 against the normalised Δ.
 
@@ -482,6 +483,10 @@ def robust_stability(
         (larger: wider intervals, fewer frequencies, a looser bound).
     cert_max_points : int
         Budget of new frequencies of the covering (``axis_certified`` False when spent).
+    on_point : callable, optional
+        ``on_point(omega, upper, lower)`` as each frequency of the grid is solved (live
+        charts; the peak search, ω = 0 and the covering are not reported).  Only
+        observes: the result is the same with or without it.
 
     Returns
     -------
@@ -513,7 +518,7 @@ def robust_stability(
     opts_grid = opts
     if grid_accuracy is not None and grid_accuracy > opts.accuracy:
         opts_grid = replace(opts, accuracy=float(grid_accuracy))
-    bnd, info = mussv(sys, blk, omega=om, opts=opts_grid)
+    bnd, info = mussv(sys, blk, omega=om, opts=opts_grid, on_point=on_point)
     a, b, c, d = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
     # zero frequency belongs to the axis too: for a nominally stable loop T11(0) =
     # D - C A⁻¹ B (used below, and first as the start of the continuation pass)

@@ -171,6 +171,7 @@ def mussv(
     *,
     omega=None,
     opts: MussvOptions | None = None,
+    on_point=None,
 ) -> tuple[np.ndarray, MussvInfo]:
     """Upper and lower bounds of the structured singular value μ.
 
@@ -185,6 +186,10 @@ def mussv(
     omega : array_like, optional
         Frequencies, rad/s (required for a StateSpace, optional label for a stack).
     opts : MussvOptions, optional
+    on_point : callable, optional
+        ``on_point(omega, upper, lower)`` after each frequency is solved (``omega`` the
+        frequency, or the index in the stack without one; with ``opts.workers`` > 1, a
+        piece's points when the piece is done).  Only observes: the results are the same.
 
     Returns
     -------
@@ -223,9 +228,15 @@ def mussv(
         stack = stack / scale
     else:
         scale = 1.0
+    point = None
+    if on_point is not None:
+
+        def point(k: int, up: float, lo: float) -> None:
+            on_point(float(om[k]) if om is not None else k, up * scale, lo * scale)
+
     with threadpool_limits(limits=1, user_api="blas"):
         # the matrices are small: threaded BLAS only adds overhead and contention
-        res = _solve_stack(st, stack, opts)
+        res = _solve_stack(st, stack, opts, point)
     if scale != 1.0:
         res = _unscale(res, scale)
     bounds = res["bounds"]
@@ -275,13 +286,13 @@ def _available_cores() -> int:
         return os.cpu_count() or 1
 
 
-def _solve_stack(st: BlockStructure, stack: np.ndarray, opts: MussvOptions) -> dict:
+def _solve_stack(st: BlockStructure, stack: np.ndarray, opts: MussvOptions, on_point=None) -> dict:
     """:func:`mussv_stack`, in ``opts.workers`` processes over contiguous pieces."""
     workers = _available_cores() if opts.workers == 0 else int(opts.workers)
     nw = stack.shape[0]
     workers = max(1, min(workers, nw // 2))
     if workers == 1:
-        return mussv_stack(st, stack, opts)
+        return mussv_stack(st, stack, opts, on_point=on_point)
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor
 
@@ -289,7 +300,12 @@ def _solve_stack(st: BlockStructure, stack: np.ndarray, opts: MussvOptions) -> d
     method = "fork" if "fork" in mp.get_all_start_methods() else "spawn"
     with ProcessPoolExecutor(max_workers=workers, mp_context=mp.get_context(method)) as ex:
         futs = [ex.submit(_mussv_stack_limited, st, stack[idx], opts) for idx in pieces]
-        parts = [f.result() for f in futs]
+        parts = []
+        for idx, f in zip(pieces, futs, strict=True):
+            parts.append(f.result())
+            if on_point is not None:
+                for j, k in enumerate(idx):
+                    on_point(int(k), *(float(v) for v in parts[-1]["bounds"][j]))
     out = {}
     for key in parts[0]:
         vals = [pt[key] for pt in parts]
@@ -303,7 +319,7 @@ def _mussv_stack_limited(st, stack, opts):
 
 
 def mussv_stack(
-    st: BlockStructure, stack: np.ndarray, opts: MussvOptions, warm=(None, None)
+    st: BlockStructure, stack: np.ndarray, opts: MussvOptions, warm=(None, None), on_point=None
 ) -> dict:
     nw = stack.shape[0]
     n = st.n
@@ -369,6 +385,8 @@ def mussv_stack(
                 blocks[k] = delta_blocks(st, lr.delta)
                 q_prev = lr.q
         warm_out.append((p_prev, q_prev))
+        if on_point is not None:
+            on_point(k, float(bounds[k, 0]), float(bounds[k, 1]))
     return dict(
         warm=warm_out,
         bounds=bounds,
