@@ -234,3 +234,6 @@ def test_run_in_background_cancel_then_run_gives_the_verdict(lb_dialog):
     names = ["ifl-plot-mu", "ifl-plot-nichols", "ifl-plot-bode"]
     assert [k._dom_classes[0] for k in kinds] == names
     assert all(k.value[:8] == b"\x89PNG\r\n\x1a\n" and len(k.value) > 2000 for k in kinds)
+    # "also write the model" was not ticked: no systems file or m-file beside the .Inp
+    assert not d.write_model.value and d.last_files is None
+    assert sorted(p.name for p in d.editor.path.parent.iterdir()) == ["Lifting_Body.Inp"]
