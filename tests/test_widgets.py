@@ -58,11 +58,21 @@ def test_nominal_read_only_and_light_blue(dialog):
 
 def test_flex_grid_has_every_mode(dialog):
     panel = dialog.tab.children[TABS.index("Flex Modes")]
+    assert panel.children == ()  # built when first shown
+    assert "flex[1].freq" not in dialog.rows
+    dialog.tab.selected_index = TABS.index("Flex Modes")
     assert panel.children[0].value == "<b>This Vehicle has 60 Flexible Modes</b>"
-    grid = panel.children[1].children[1]
+    header, grid = panel.children[1].children[1:]
     assert "ifl-flex-grid" in grid._dom_classes
-    assert len(grid.children) == 5 * 61  # header + 60 rows, 5 columns
+    assert len(grid.children) == 5 * 60  # 60 rows, 5 columns
     assert grid.layout.overflow == "auto"
+    # the header stays above the scrolled rows, with the units, in the same columns
+    assert "ifl-flex-header" in header._dom_classes and header.layout.overflow is None
+    assert [h.value for h in header.children] == [
+        "<b>Mode Num</b>", "<b>Mode Frequency (rad/sec)</b>", "<b>Frequ. Variation (rad/sec)</b>",
+        "<b>Mode Damping (-)</b>", "<b>Damp. Variation (-)</b>",
+    ]  # fmt: skip
+    assert header.layout.grid_template_columns == grid.layout.grid_template_columns
     editable = [t for t in _texts(grid) if not t.disabled]
     assert len(editable) == 120
     assert dialog.rows["flex[60].freq"].nominal.disabled
@@ -96,6 +106,7 @@ def test_values_survive_switching_tabs(dialog):
 def test_next_and_previous_item():
     ed = UncertaintyEditor.from_datasets(shuttle())
     d = UncertaintyDialog(ed)
+    d.tab.selected_index = TABS.index("Fuel Slosh")
     panel = d.tab.children[TABS.index("Fuel Slosh")]
     nav, holder = panel.children[1], panel.children[2]
     prev_b, next_b = nav.children
@@ -207,6 +218,7 @@ def test_picker_create_new_asks_first(lb_file_copy):
     d = launcher.dialog
     assert d.title.value == "" and not d.editor.existing
     assert d.editor.nonzero() == {}
+    d.tab.selected_index = 4
     assert "This Vehicle has 4 Control Surfaces" in d.tab.children[4].children[0].value
 
 

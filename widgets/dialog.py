@@ -7,6 +7,8 @@ in `ifl_nb.editor.UncertaintyEditor`; the widgets call its methods and show its 
 from __future__ import annotations
 
 import html
+import re
+from collections.abc import Callable
 from pathlib import Path
 
 import ipywidgets as w
@@ -14,9 +16,12 @@ from ifl_nb.widgets.figures import LiveMuChart
 from ifl_nb.widgets.worker import BackgroundRun, RunState
 
 from ifl_nb.editor import TABS, ModelFiles, RunResult, UncertaintyEditor, ValidationResult
+from ifl_nb.fields import dialog_rows, dialog_tabs
 
 #: Background of the read-only nominal fields (the seed's "light blue").
 NOMINAL_BACKGROUND = "#d6ecff"
+#: Columns of the flex-mode grid and of its fixed header (the same, so they line up).
+FLEX_COLUMNS = "80px 190px 230px 170px 230px"
 #: Label of the "new set" choice in the picker (also accepted as ``uncertainties=``).
 CREATE_NEW = "Create New"
 
@@ -126,6 +131,46 @@ def _css_key(key: str) -> str:
     return "".join(c if c.isalnum() else "-" for c in key)
 
 
+#: (dataset group, attribute) of a field key (("mass", "ixx"), ("aero", "cl_beta")) -> its tab
+_TAB_OF_FIELD = {
+    (dialog_rows(t)[0], spec[0].split("[")[0]): t
+    for t in TABS
+    if t in dialog_tabs()
+    for spec in dialog_rows(t)[1]
+}
+
+
+class LazyTabs(dict):
+    """``UncertaintyDialog.nav``: tab -> its (Previous, Next) buttons; asking for a tab not
+    built yet builds it."""
+
+    def __init__(self, dialog: UncertaintyDialog) -> None:
+        super().__init__()
+        self._dialog = dialog
+
+    def __missing__(self, tab: str):
+        if tab in TABS and self._dialog.editor.tab_available(tab):
+            self._dialog.build_tab(tab)
+        if dict.__contains__(self, tab):
+            return dict.__getitem__(self, tab)
+        raise KeyError(tab)
+
+
+class LazyRows(dict):
+    """``UncertaintyDialog.rows``: field key -> `FieldRow`, the rows built so far; asking
+    for the row of a tab not built yet builds that tab (``key in rows`` does not)."""
+
+    def __init__(self, dialog: UncertaintyDialog) -> None:
+        super().__init__()
+        self._dialog = dialog
+
+    def __missing__(self, key: str) -> FieldRow:
+        self._dialog._build_for_key(key)
+        if dict.__contains__(self, key):
+            return dict.__getitem__(self, key)
+        raise KeyError(key)
+
+
 class UncertaintyDialog:
     """The dialog on one `UncertaintyEditor`.  ``.widget`` is the displayable VBox.
 
@@ -151,9 +196,11 @@ class UncertaintyDialog:
         self.omega = omega
         self._refreshing = False
         self.closed = False
-        self.rows: dict[str, FieldRow] = {}
+        self.rows: dict[str, FieldRow] = LazyRows(self)
+        self.built: set[str] = set()
+        self._blocks: dict[str, Callable[[int], w.Widget]] = {}
         self.item: dict[str, int] = {}
-        self.nav: dict[str, tuple[w.Button, w.Button]] = {}
+        self.nav: dict[str, tuple[w.Button, w.Button]] = LazyTabs(self)
         self.last_run = None
         self.last_save = None
         self.status_text = ""
@@ -181,11 +228,22 @@ class UncertaintyDialog:
             layout=w.Layout(grid_template_columns="repeat(4, 250px)"),
         )
 
+        # a tab's widgets are built when it is first shown (or a field of it is asked for
+        # through ``rows``): the CMG file's ~3,100 widgets are not all built at open time
         self.tab = w.Tab()
-        panels = [self._panel(t) for t in TABS]
-        self.tab.children = panels
+        holders = []
+        for t in TABS:
+            holder = w.VBox([])
+            holder.add_class("ifl-tab-" + _css_key(t))
+            holders.append(holder)
+        self.tab.children = holders
         for i, t in enumerate(TABS):
             self.tab.set_title(i, t)
+        for t in TABS:  # the cheap ones at once: a "no such component" line, the comments
+            if not editor.tab_available(t) or t == "User Comments":
+                self.build_tab(t)
+        self.build_tab(TABS[self.tab.selected_index or 0])
+        self.tab.observe(self._tab_shown, names="selected_index")
 
         self.buttons = {
             "update": w.Button(description="Update Data"),
@@ -276,6 +334,33 @@ class UncertaintyDialog:
         editor.observe(self._model_changed)
 
     # --------------------------------------------------------------------- building
+    def build_tab(self, tab: str) -> w.VBox:
+        """Build the widgets of ``tab`` (once; shown tabs are built on their own) and
+        return its panel (``tab.children[i]``)."""
+        holder = self.tab.children[TABS.index(tab)]
+        if tab not in self.built:
+            self.built.add(tab)
+            holder.children = self._panel(tab).children
+        return holder
+
+    def _tab_shown(self, change) -> None:
+        i = change["new"]
+        if i is not None and 0 <= i < len(TABS):
+            self.build_tab(TABS[i])
+
+    def _build_for_key(self, key: str) -> None:
+        """Build the tab (and item) that holds field ``key`` (`LazyRows`)."""
+        m = re.match(r"^([a-z_]+)(?:\[(\d+)\])?\.([a-z_0-9]+)", key)
+        if m is None:
+            return
+        group, index, attr = m.groups()
+        tab = "Flex Modes" if group == "flex" else _TAB_OF_FIELD.get((group, attr))
+        if tab is None or not self.editor.tab_available(tab):
+            return
+        self.build_tab(tab)
+        if tab in self._blocks and index is not None:
+            self._blocks[tab](int(index))
+
     def _panel(self, tab: str) -> w.Widget:
         ed = self.editor
         head = w.HTML(f"<b>{html.escape(ed.tab_message(tab))}</b>" if ed.tab_message(tab) else "")
@@ -312,16 +397,19 @@ class UncertaintyDialog:
     def _item_panel(self, tab: str, head, columns) -> w.Widget:
         ed = self.editor
         n = ed.item_count(tab)
-        blocks = []
-        for i in range(n):
-            rows = [self._row(f) for f in ed.fields(tab, i)]
-            blocks.append(
-                w.VBox(
+        blocks: list[w.Widget | None] = [None] * n
+
+        def block(i: int) -> w.Widget:  # an item's widgets when it is first shown
+            if blocks[i] is None:
+                rows = [self._row(f) for f in ed.fields(tab, i)]
+                blocks[i] = w.VBox(
                     [w.HTML(f"<b>{html.escape(ed.item_label(tab, i))}</b>"), columns]
                     + [r.box for r in rows]
                 )
-            )
-        holder = w.VBox([blocks[0]])
+            return blocks[i]
+
+        self._blocks[tab] = block
+        holder = w.VBox([])
         noun = _ITEM_NOUN.get(tab, "Item")
         prev_b = w.Button(description=f"Previous {noun}")
         next_b = w.Button(description=f"Next {noun}")
@@ -331,7 +419,7 @@ class UncertaintyDialog:
 
         def show(i: int) -> None:
             self.item[tab] = i % n
-            holder.children = [blocks[self.item[tab]]]
+            holder.children = [block(self.item[tab])]
             prev_b.disabled = n == 1
             next_b.disabled = n == 1
 
@@ -342,24 +430,29 @@ class UncertaintyDialog:
         return w.VBox([head, w.HBox([prev_b, next_b]), holder])
 
     def _flex_grid(self) -> w.Widget:
+        """The modes' grid: a fixed header (titles with units) above the scrolled rows."""
         ed = self.editor
-        cells: list[w.Widget] = [
-            w.HTML(f"<b>{t}</b>")
-            for t in (
-                "Mode Num",
-                "Mode Frequency",
-                "Frequ. Variation",
-                "Mode Damping",
-                "Damp. Variation",
-            )
-        ]
+        fr1, ze1 = ed.fields("Flex Modes", 1)
+        titles = (
+            "Mode Num",
+            f"Mode Frequency ({fr1.unit})",
+            f"Frequ. Variation ({fr1.unit})",
+            f"Mode Damping ({ze1.unit})",
+            f"Damp. Variation ({ze1.unit})",
+        )
+        header = w.GridBox(
+            [w.HTML(f"<b>{html.escape(t)}</b>") for t in titles],
+            layout=w.Layout(grid_template_columns=FLEX_COLUMNS),
+        )
+        header.add_class("ifl-flex-header")
+        cells: list[w.Widget] = []
         for n in range(1, ed.n_modes + 1):
             fr, ze = ed.fields("Flex Modes", n)
             rf, rz = FieldRow(self, fr, compact=True), FieldRow(self, ze, compact=True)
             self.rows[fr.key], self.rows[ze.key] = rf, rz
             for r in (rf, rz):
-                r.variation.layout = w.Layout(width="110px")
-                r.nominal.layout = w.Layout(width="110px")
+                r.variation.layout = w.Layout(width="130px")
+                r.nominal.layout = w.Layout(width="130px")
             cells += [
                 w.Label(str(n)),
                 rf.nominal,
@@ -370,7 +463,7 @@ class UncertaintyDialog:
         grid = w.GridBox(
             cells,
             layout=w.Layout(
-                grid_template_columns="70px 120px 200px 120px 200px",
+                grid_template_columns=FLEX_COLUMNS,
                 max_height="420px",
                 overflow="auto",
             ),
@@ -382,6 +475,7 @@ class UncertaintyDialog:
                     "Enter the frequency (3rd column) and damping (5th column) variations of "
                     "the modes that dominate the flex dynamics."
                 ),
+                header,
                 grid,
             ]
         )
