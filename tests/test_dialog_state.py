@@ -10,7 +10,7 @@ import pytest
 from ifl_nb.widgets import UncertaintyDialog, open_dialog
 from test_editor import satellite
 
-from ifl_nb.editor import UncertaintyEditor
+from ifl_nb.editor import TABS, UncertaintyEditor
 from ifl_nb.inp import parse_inp, read_inp
 
 SAT = "Flex Satellite with Reaction Wheels"
@@ -143,3 +143,63 @@ def test_plausibility_warnings_beside_the_fields(dialog, data_dir):
     fz = sh.nominal("slosh[0].freq_z")
     assert "would go below zero" in sh.set_variation("slosh[0].freq_z", str(fz + 1)).message
     assert not sh.set_variation("slosh[0].freq_z", str(fz / 2)).warnings
+
+
+def _widget_count(widget) -> int:
+    seen, stack = set(), [widget]
+    while stack:
+        x = stack.pop()
+        if id(x) in seen:
+            continue
+        seen.add(id(x))
+        stack.extend(getattr(x, "children", ()))
+    return len(seen)
+
+
+def test_tabs_are_built_when_first_shown_and_nothing_is_lost(tmp_path, data_dir):
+    """The CMG file opens with only the first tab's widgets; an edit made in a tab never
+    opened (from the model) is committed and saved; a Save with no edit changes nothing;
+    a tab opened later shows the model's values."""
+    import time
+
+    path = tmp_path / "FlexSc_4CMG.Inp"
+    shutil.copyfile(data_dir / "FlexSc_4CMG.Inp", path)
+    before = path.read_bytes()
+    ed = UncertaintyEditor(path, CMG, CMG_SET)
+    t0 = time.perf_counter()
+    d = UncertaintyDialog(ed)
+    seconds = time.perf_counter() - t0
+    assert "Mass Properties" in d.built and "Single Gimbal CMGs" not in d.built
+    assert "Flex Modes" not in d.built and "cmgs[0].h0" not in d.rows
+    assert _widget_count(d.widget) < 600, _widget_count(d.widget)  # 3,100 when all built
+    assert seconds < 5.0
+    # Save with nothing edited: the file is not changed
+    d.buttons["save"].click()
+    assert path.read_bytes() == before
+    # an edit in never-opened tabs (the model's, e.g. from code or Edit Input File)
+    ed.set_variation("cmgs[2].h0", "40")
+    ed.set_variation("flex[4].freq", "0.5")
+    assert "Single Gimbal CMGs" not in d.built and "Flex Modes" not in d.built
+    d.buttons["update"].click()
+    assert d.status_text == "updated 2 value(s)"
+    d.buttons["save"].click()
+    assert d.status_text.startswith("saved"), d.status_text
+    saved = read_inp(path).uncertainties(CMG_SET)
+    assert saved.cmgs[2].h0 == 40.0 and saved.cmgs[0].h0 == 50.0
+    assert {f.mode: f.freq for f in saved.flex}[4] == 0.5
+    changed = [
+        (a, b)
+        for a, b in zip(before.decode().splitlines(), path.read_text().splitlines(), strict=True)
+        if a != b
+    ]
+    assert len(changed) == 2, changed  # the CMG 3 line and the flex frequencies line
+    # opened later, the tabs show the saved values; the third CMG is built when shown
+    d.tab.selected_index = TABS.index("Single Gimbal CMGs")
+    assert "cmgs[2].h0" not in d.rows
+    nxt = d.nav["Single Gimbal CMGs"][1]
+    nxt.click()
+    nxt.click()
+    assert d.rows["cmgs[2].h0"].variation.value == "40.0"
+    d.tab.selected_index = TABS.index("Flex Modes")
+    assert d.rows["flex[4].freq"].variation.value == "0.5"
+    assert d.rows["flex[1].freq"].variation.value == "0.4"

@@ -21,7 +21,7 @@ from ifl_nb.fields import dialog_rows, dialog_tabs
 #: Background of the read-only nominal fields (the seed's "light blue").
 NOMINAL_BACKGROUND = "#d6ecff"
 #: Columns of the flex-mode grid and of its fixed header (the same, so they line up).
-FLEX_COLUMNS = "80px 190px 230px 170px 230px"
+FLEX_COLUMNS = "100px 215px 230px 170px 230px"
 #: Label of the "new set" choice in the picker (also accepted as ``uncertainties=``).
 CREATE_NEW = "Create New"
 
@@ -47,7 +47,9 @@ _SUMMARY = (
 _CSS = """<style>
 .ifl-dialog .lm-TabBar-content, .ifl-dialog .p-TabBar-content { flex-wrap: wrap; }
 .ifl-dialog .lm-TabBar-tab, .ifl-dialog .p-TabBar-tab {
-  flex: 0 0 auto; min-width: 0; max-width: none; }
+  flex: 0 0 auto !important; min-width: 0 !important; max-width: none !important; }
+.ifl-dialog .lm-TabBar-tabLabel, .ifl-dialog .p-TabBar-tabLabel {
+  overflow: visible !important; text-overflow: clip !important; }
 .ifl-dialog .ifl-nominal input, .ifl-dialog .ifl-nominal input:disabled {
   color: #1a1a1a !important; opacity: 1 !important; }
 </style>"""
