@@ -8,6 +8,7 @@ installs it with apt-get when missing).
 from __future__ import annotations
 
 import os
+import re
 import secrets
 import shutil
 import socket
@@ -24,6 +25,8 @@ ROOT = Path(__file__).resolve().parent.parent
 DATA_FILE = ROOT / "data" / "Satellite_RW.Inp"
 VEHICLE = "Flex Satellite with Reaction Wheels"
 NEW_TITLE = "Browser Test Uncertainties for Satellite"
+SET = "Uncertainties for the Flex Satellite with Reaction Wheels"
+INERTIA = "Moments and products of Inertias Ixx, Iyy, Izz"
 ARGS = [
     "--headless",
     "--no-sandbox",
@@ -71,23 +74,52 @@ def _wait_port(port: int, proc: subprocess.Popen, timeout: float = 90.0) -> None
     raise TimeoutError(f"voila did not listen on port {port} within {timeout} s")
 
 
-def _notebook(path: Path, inp: Path) -> None:
+def _notebook(path: Path, inp: Path, inp2: Path) -> None:
+    """Two dialogs on the file (a new set, and the file's own set) and a "ping" button whose
+    handler runs kernel code on demand (Voilà runs no new cells: a handler answered while a
+    Run works shows the kernel executing code during the Run)."""
     nb = nbformat.v4.new_notebook()
     nb.cells = [
         nbformat.v4.new_code_cell(
-            "import sys\n"
+            "import sys, time\n"
             f"sys.path.insert(0, {str(ROOT / 'tests')!r})\n"
             "from treeimport import widgets_from_this_tree\n"
             "widgets_from_this_tree()  # this tree's ifl_nb.widgets (worktrees)\n"
             "import numpy as np\n"
+            "import ipywidgets as w\n"
             "from ifl_nb.widgets import open_dialog\n"
+            "t0 = time.perf_counter()\n"
             f"dlg = open_dialog({str(inp)!r}, {VEHICLE!r}, 'Create New',\n"
-            "                  omega=np.logspace(-1, 1, 3))\n"
-            "dlg"
+            "                  omega=np.logspace(-1, 1, 8))\n"
+            "dlg.widget.add_class('dlg-new')\n"
+            f"old = open_dialog({str(inp2)!r}, {VEHICLE!r}, {SET!r})\n"
+            "old.widget.add_class('dlg-old')\n"
+            "build = time.perf_counter() - t0\n"
+            "ping, pong = w.Button(description='ping'), w.Label('')\n"
+            "ping.add_class('ifl-ping'); pong.add_class('ifl-pong')\n"
+            "calls = [0]\n"
+            "def _ping(_b):\n"
+            "    calls[0] += 1\n"
+            "    busy = dlg.job is not None and dlg.job.running\n"
+            "    pong.value = f'pong {calls[0]} ' + ('running' if busy else 'idle')\n"
+            "ping.on_click(_ping)\n"
+            "display(w.HBox([ping, pong]))\n"
+            "display(dlg)\n"
+            "display(old)"
         )
     ]
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3"}
     nbformat.write(nb, path)
+
+
+def _separators(line: str) -> list[str]:
+    return re.split(r"[^\s,:]+", line)
+
+
+def _wait_text(page, selector: str, text: str, timeout: float = 60_000) -> None:
+    page.wait_for_function(
+        f"document.querySelector({selector!r}).innerText.includes({text!r})", timeout=timeout
+    )
 
 
 def test_type_save_and_run_in_chromium(tmp_path):
@@ -99,7 +131,9 @@ def test_type_save_and_run_in_chromium(tmp_path):
     inp = tmp_path / "Satellite_RW.Inp"
     shutil.copyfile(DATA_FILE, inp)
     original = read_inp(inp)
-    _notebook(tmp_path / "dialog.ipynb", inp)
+    inp2 = tmp_path / "Satellite_RW_2.Inp"  # the second dialog's (Save checks its own file)
+    shutil.copyfile(DATA_FILE, inp2)
+    _notebook(tmp_path / "dialog.ipynb", inp, inp2)
     port, token = _free_port(), secrets.token_hex(16)
     log = open(tmp_path / "voila.log", "w")  # noqa: SIM115
     proc = subprocess.Popen(
@@ -126,29 +160,31 @@ def test_type_save_and_run_in_chromium(tmp_path):
                 page = browser.new_page()
                 # Voilà runs the notebook in its kernel before the page is served: once
                 # the dialog is there the kernel is idle and waiting for widget messages
-                page.goto(f"http://127.0.0.1:{port}/?token={token}", timeout=120_000)
+                t0 = time.perf_counter()
+                page.goto(f"http://127.0.0.1:{port}/?token={token}", timeout=240_000)
+                t_page = time.perf_counter()
                 try:
-                    page.wait_for_selector(".ifl-dialog", timeout=240_000)
+                    page.wait_for_selector(".dlg-old .ifl-variation input", timeout=240_000)
                 except Exception as exc:  # say what the page shows instead (an error?)
                     body = page.inner_text("body")[-3000:]
                     raise AssertionError(f"no dialog on the page; it shows:\n{body}") from exc
-                page.fill(".ifl-title input", NEW_TITLE)
-                page.fill(".ifl-key-mass-ixx input", "50")
-                page.fill(".ifl-key-mass-iyy input", "abc")
-                page.wait_for_selector(".ifl-error", timeout=20_000)
-                assert "not a number" in page.inner_text(".ifl-error")
-                page.fill(".ifl-key-mass-iyy input", "30")
-                page.click(".ifl-update")
-                page.wait_for_function(
-                    "document.querySelector('.ifl-status').innerText.includes('updated')",
-                    timeout=20_000,
+                print(
+                    f"\nbrowser: two dialogs shown {time.perf_counter() - t0:.1f} s after "
+                    f"the request ({time.perf_counter() - t_page:.1f} s after the page)"
                 )
-                page.click(".ifl-save")
-                page.wait_for_function(
-                    "document.querySelector('.ifl-status').innerText.includes('saved')",
-                    timeout=30_000,
-                )
-                status = page.inner_text(".ifl-status")
+                new, old = ".dlg-new", ".dlg-old"
+                # ---- a new set: typing, a refusal by label, Update, Save
+                page.fill(f"{new} .ifl-title input", NEW_TITLE)
+                page.fill(f"{new} .ifl-key-mass-ixx input", "50")
+                page.fill(f"{new} .ifl-key-mass-iyy input", "abc")
+                page.wait_for_selector(f"{new} .ifl-error", timeout=20_000)
+                assert "not a number" in page.inner_text(f"{new} .ifl-error")
+                page.fill(f"{new} .ifl-key-mass-iyy input", "30")
+                page.click(f"{new} .ifl-update")
+                _wait_text(page, f"{new} .ifl-status", "updated")
+                page.click(f"{new} .ifl-save")
+                _wait_text(page, f"{new} .ifl-status", "saved")
+                status = page.inner_text(f"{new} .ifl-status")
                 assert status.startswith("saved"), status
                 # the file on disk: the new set is there, every other dataset unchanged
                 saved = read_inp(inp)
@@ -157,20 +193,92 @@ def test_type_save_and_run_in_chromium(tmp_path):
                 for e in original.entries:
                     f = saved.entry(e.title, e.kind)
                     assert saved.text[f.start : f.end] == original.text[e.start : e.end]
-                page.click(".ifl-run")
-                # Run works in the background: Cancel and the time estimate show meanwhile
-                page.wait_for_selector(".ifl-cancel", state="visible", timeout=30_000)
+
+                # ---- the file's own set: Save changes only the edited numbers
+                before = inp2.read_bytes()
+                page.fill(f"{old} .ifl-key-mass-ixx input", "55")
+                page.fill(f"{old} .ifl-key-mass-izz input", "20")
+                page.click(f"{old} .ifl-save")
+                _wait_text(page, f"{old} .ifl-status", "saved '")
+                after = inp2.read_bytes()
+                diff = [
+                    (a, b)
+                    for a, b in zip(before.split(b"\n"), after.split(b"\n"), strict=True)
+                    if a != b
+                ]
+                assert len(diff) == 1, diff  # one line: the set's inertia variations
+                a, b = (x.decode() for x in diff[0])
+                assert a.startswith(INERTIA) and a.endswith(": 50.0 30.0 25.0 0.0 0.0 0.0")
+                assert b == a.replace(": 50.0 30.0 25.0", ": 55.0 30.0 20.0")
+                assert _separators(a) == _separators(b)  # every byte between the numbers kept
+
+                # ---- Edit Input File: the text as saved, edited, applied, saved again
+                page.click(f"{old} .ifl-edit")
+                area = f"{old} .ifl-dataset-text textarea"
+                page.wait_for_selector(area, timeout=20_000)
+                text = page.input_value(area)
+                line = next(x for x in text.splitlines() if x.startswith(INERTIA))
+                assert line.split(":")[-1].split()[:3] == ["55.0", "30.0", "20.0"], line
+                page.fill(area, text.replace(line, line.replace("30.0", "33.0", 1)))
+                page.click(f"{old} .ifl-apply")
+                _wait_text(page, f"{old} .ifl-status", "applied")
                 page.wait_for_function(
-                    "document.body.innerText.includes('s elapsed')", timeout=60_000
+                    f"document.querySelector('{old} .ifl-key-mass-iyy input').value == '33.0'",
+                    timeout=20_000,
                 )
-                page.wait_for_selector(".ifl-output pre", timeout=600_000)
-                verdict = page.inner_text(".ifl-verdict")
+                # ---- Exit with unsaved edits asks first; No keeps the dialog
+                page.click(f"{old} .ifl-exit")
+                page.wait_for_selector(f"{old} .ifl-exit-confirm", state="visible", timeout=20_000)
+                assert "unsaved edits" in page.inner_text(f"{old} .ifl-exit-confirm")
+                page.click(f"{old} .ifl-exit-no")
+                page.wait_for_selector(f"{old} .ifl-exit-confirm", state="hidden", timeout=20_000)
+                page.click(f"{old} .ifl-save")
+                _wait_text(page, f"{old} .ifl-status", "saved '")
+                assert read_inp(inp2).uncertainties(SET).mass.iyy == 33.0
+                page.wait_for_function(
+                    f"document.querySelector('{area}').value.includes(': 55.0 33.0 20.0')",
+                    timeout=20_000,
+                )  # refreshed after the Save
+
+                # ---- Run of the new set: live mu before the end, the kernel answers meanwhile
+                t_run = time.perf_counter()
+                page.click(f"{new} .ifl-run")
+                page.wait_for_selector(f"{new} .ifl-cancel", state="visible", timeout=30_000)
+                page.click(".ifl-ping")
+                page.wait_for_function(
+                    "document.querySelector('.ifl-pong').innerText.endsWith('running')",
+                    timeout=60_000,
+                )  # the button's handler ran in the kernel while the Run works
+                live = page.wait_for_function(
+                    f"""() => {{
+                      const img = document.querySelector('{new} img.ifl-plot-mu');
+                      const cancel = document.querySelector('{new} .ifl-cancel');
+                      const verdict = document.querySelector('{new} .ifl-verdict').innerText;
+                      if (!img || !img.offsetParent || !img.naturalWidth) return null;
+                      return {{running: !!cancel.offsetParent, verdict: verdict}};
+                    }}""",
+                    timeout=600_000,
+                ).json_value()
+                t_mu = time.perf_counter() - t_run
+                assert live["running"] and live["verdict"] == "", live
+                page.wait_for_selector(f"{new} .ifl-output pre", timeout=600_000)
+                t_verdict = time.perf_counter() - t_run
+                print(f"browser Run: first mu point drawn {t_mu:.1f} s, verdict {t_verdict:.1f} s")
+                verdict = page.inner_text(f"{new} .ifl-verdict")
                 assert "real mu in [" in verdict and "stability margin in [" in verdict, verdict
-                text = page.inner_text(".ifl-output pre")
+                text = page.inner_text(f"{new} .ifl-output pre")
                 # the verdict, stated as the notebooks state it
                 assert "Real mu" in text and ("ROBUST" in text or "INCONCLUSIVE" in text), text
                 for chart in ("mu", "nichols", "bode"):
-                    assert page.locator(f".ifl-plot-{chart}").count() == 1
+                    assert page.locator(f"{new} .ifl-plot-{chart}").count() == 1
+                # ---- Cancel: a second Run stopped, and said so
+                page.click(f"{new} .ifl-run")
+                page.wait_for_selector(f"{new} .ifl-cancel", state="visible", timeout=30_000)
+                t_c = time.perf_counter()
+                page.click(f"{new} .ifl-cancel")
+                _wait_text(page, f"{new} .ifl-status", "Run cancelled")
+                print(f"browser Cancel: said so {time.perf_counter() - t_c:.1f} s after the click")
+                assert page.locator(f"{new} .ifl-plot-mu").count() == 0
             finally:
                 browser.close()
     finally:

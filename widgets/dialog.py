@@ -317,7 +317,12 @@ class UncertaintyDialog:
         self.widget = w.VBox(
             [
                 w.HTML(_CSS + "<b>Flight Vehicle Parameter Uncertainties</b>"),
-                w.HBox([w.Label("Uncertainties Title"), self.title]),
+                w.HBox(
+                    [
+                        w.Label("Uncertainties Title", layout=w.Layout(flex="0 0 auto")),
+                        self.title,
+                    ]
+                ),
                 checks,
                 self.tab,
                 w.HBox(list(self.buttons.values())),
