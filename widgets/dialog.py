@@ -186,11 +186,27 @@ class UncertaintyDialog:
     ``comments`` (Textarea), ``exit_confirm`` (the "unsaved edits" row; ``exit_yes`` /
     ``exit_no``), ``nav`` (tab -> (Previous, Next) buttons of the multi-item tabs),
     ``item`` (tab -> the item shown), ``last_save`` / ``last_run`` (the model's last
-    `SaveResult` / `RunResult`).
+    `SaveResult` / `RunResult`), ``write_model`` (Checkbox "also write the uncertain model
+    to a systems file and an m-file"), ``model_folder`` (Text, default the ``.Inp``'s
+    folder), ``model_message`` (HTML: what was written where, or why not), ``last_files``
+    (the `ModelFiles` of the last Run; None when not asked), ``live`` (the
+    `ifl_nb.widgets.figures.LiveMuChart` of the last Run), ``charts`` (name -> the Image
+    widget of "mu", "nichols", "bode", updated in place), ``built`` (the tabs whose
+    widgets exist).
+
+    A tab's widgets (and a multi-item tab's items) are built when first shown; ``rows``
+    and ``nav`` build a tab when one of its fields or buttons is asked for (``key in
+    rows`` only tells whether it is built).  The values live in the model, so Update and
+    Save see every edit whether its tab was opened or not.
 
     Run works in a background thread (`ifl_nb.widgets.worker.BackgroundRun`): the kernel
     stays free, the progress bar shows the step and the time left, Cancel stops it within
-    a second.  ``job.join()`` waits for its end (tests).
+    a second.  The μ chart grows as the grid's frequencies are solved (redrawn at most
+    twice a second), Nichols and Bode appear as soon as the loop responses are computed,
+    and the final charts replace them in the same widgets.  With ``write_model`` ticked
+    (when Run is pressed), the Run's uncertain model is written as Flixan's Run does
+    (`ifl_nb.editor.UncertaintyEditor.write_model`).  ``job.join()`` waits for its end
+    (tests).
     """
 
     def __init__(self, editor: UncertaintyEditor, *, omega=None) -> None:

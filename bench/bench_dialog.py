@@ -1,0 +1,125 @@
+"""Benchmark: the uncertainty dialog's Run, driven headless as a user would (issue 18, item 4).
+
+For each reference file in data/ it opens the dialog on the file's uncertain vehicle and
+its set (`ifl_nb.widgets.open_dialog`, the example's own μ grid), clicks Run and waits,
+printing
+
+* ``open``      -- building the dialog's widgets (Python side),
+* ``first mu``  -- from the click to the first μ frequency on the live chart,
+* ``verdict``   -- from the click to the verdict line (the Run's end),
+
+and, as the peer measured in the same run, ``analyse`` -- the same analysis called
+directly (`ifl_nb.robustness.analyse`, as the notebooks do), without the dialog.  The
+issue's targets: first μ points within 5 s of Run for every file; the verdict within 15 s
+for the lifting body, Shuttle and satellite, 60 s for the CMG spacecraft.
+
+Run:  python bench/bench_dialog.py [--files Lifting_Body Shuttle_Stg2 ...] [--no-peer]
+
+The whole set takes many minutes (the CMG spacecraft alone ~10 min on a loaded 2-core
+machine); pass ``--files`` to time some.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import threading
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+FILES = ("Lifting_Body", "Shuttle_Stg2", "Satellite_RW", "FlexSc_4CMG")
+
+
+def _dialog_module():
+    """``ifl_nb.widgets`` of this tree (an editable install of another checkout would
+    otherwise provide it)."""
+    sys.path.insert(0, str(ROOT / "tests"))
+    from treeimport import widgets_from_this_tree
+
+    widgets_from_this_tree()
+    import ifl_nb.widgets
+
+    return ifl_nb.widgets
+
+
+def titles(stem: str) -> tuple[str, str]:
+    """(vehicle title, uncertainty title) of the file's uncertain vehicle."""
+    from ifl_nb.inp import read_inp
+
+    inp = read_inp(ROOT / "data" / f"{stem}.Inp")
+    for t in inp.titles("vehicle"):
+        unc = inp.vehicle(t).uncertainty_title
+        if unc:
+            return t, unc
+    raise LookupError(f"{stem}: no vehicle references an uncertainty set")
+
+
+def time_dialog(stem: str, timeout: float = 3600.0) -> dict[str, float | str]:
+    """Open, Run, wait: the times of one file."""
+    widgets = _dialog_module()
+    veh, unc = titles(stem)
+    t0 = time.perf_counter()
+    d = widgets.open_dialog(ROOT / "data" / f"{stem}.Inp", veh, unc)
+    t_open = time.perf_counter() - t0
+    first = threading.Event()
+    t_first: list[float] = []
+    t_click = time.perf_counter()
+    d.buttons["run"].click()
+    live = d.live
+
+    def watch() -> None:
+        while not d.job.done.is_set():
+            if live.n_points:
+                t_first.append(time.perf_counter() - t_click)
+                first.set()
+                return
+            time.sleep(0.02)
+
+    threading.Thread(target=watch, daemon=True).start()
+    if not d.job.join(timeout):
+        d.on_cancel()
+        return {"open": t_open, "first mu": float("nan"), "verdict": float("nan"), "v": "timeout"}
+    t_verdict = time.perf_counter() - t_click
+    first.wait(1.0)
+    run = d.last_run
+    return {
+        "open": t_open,
+        "first mu": t_first[0] if t_first else float("nan"),
+        "verdict": t_verdict,
+        "v": run.verdict if run.ok else f"failed: {run.message[:60]}",
+    }
+
+
+def time_analyse(stem: str) -> float:
+    """The peer: `analyse` on the same file and set, called directly."""
+    from ifl_nb.robustness import analyse
+
+    veh, unc = titles(stem)
+    t0 = time.perf_counter()
+    analyse(ROOT / "data" / f"{stem}.Inp", veh, unc)
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--files", nargs="+", default=list(FILES), choices=FILES)
+    ap.add_argument("--no-peer", action="store_true", help="skip the direct analyse() timing")
+    args = ap.parse_args()
+    # the imports and the first controller design are paid once, before the first timing
+    _dialog_module()
+    import ifl_nb.robustness  # noqa: F401
+
+    print(f"{'file':14s} {'open':>7s} {'first mu':>9s} {'verdict':>8s} {'analyse':>8s}  verdict")
+    for stem in args.files:
+        r = time_dialog(stem)
+        peer = float("nan") if args.no_peer else time_analyse(stem)
+        print(
+            f"{stem:14s} {r['open']:6.2f}s {r['first mu']:8.1f}s {r['verdict']:7.1f}s "
+            f"{peer:7.1f}s  {r['v']}",
+            flush=True,
+        )
+
+
+if __name__ == "__main__":
+    main()
