@@ -14,6 +14,7 @@ from pathlib import Path
 import ipywidgets as w
 from ifl_nb.widgets.figures import LiveMuChart
 from ifl_nb.widgets.worker import BackgroundRun, RunState
+from ipywidgets.widgets.widget_string import HTMLStyle, LabelStyle, TextStyle
 
 from ifl_nb.editor import TABS, ModelFiles, RunResult, UncertaintyEditor, ValidationResult
 from ifl_nb.fields import dialog_rows, dialog_tabs
@@ -79,33 +80,31 @@ class FieldRow:
         self.key = f.key
         self.dialog = dialog
         self.result: ValidationResult | None = None  # of the last typed text
+        shared = dialog.shared  # one Layout / Style model for all the rows (fewer models)
         self.nominal = w.Text(
             value=f"{f.nominal:.7g}",
             disabled=True,
-            style={"background": NOMINAL_BACKGROUND},
-            layout=w.Layout(width="130px"),
+            style=shared["nominal_style"],
+            layout=shared["value"],
         )
         self.nominal.add_class("ifl-nominal")
         self.variation = w.Text(
-            value=fmt(f.variation),
-            style={"background": "white"},
-            layout=w.Layout(width="130px"),
+            value=fmt(f.variation), style=shared["variation_style"], layout=shared["value"]
         )
         self.variation.add_class("ifl-variation")
         self.variation.add_class("ifl-key-" + _css_key(f.key))
-        self.message = w.HTML(value="", layout=w.Layout(min_width="0px"))
+        self.message = w.HTML(value="", layout=shared["message"], style=shared["html_style"])
         self.variation.observe(self._typed, names="value")
         self.label: w.HTML | None = None
         self.box: w.HBox | None = None
         if not compact:  # the flex grid has its own column headings
             label = f"{f.label} ({f.unit})" if f.unit and f.unit != "-" else f.label
             self.label = w.HTML(
-                value=html.escape(label), layout=w.Layout(width="300px", flex="0 0 300px")
+                value=html.escape(label), layout=shared["label"], style=shared["html_style"]
             )
-            self.nominal.layout.flex = "0 0 auto"
-            self.variation.layout.flex = "0 0 auto"
-            self.message.layout.flex = "1 1 auto"
-            self.box = w.HBox([self.label, self.nominal, self.variation, self.message])
+            self.box = w.HBox(
+                [self.label, self.nominal, self.variation, self.message], layout=shared["row"]
+            )
 
     def _typed(self, change) -> None:
         if self.dialog._refreshing:
@@ -214,6 +213,17 @@ class UncertaintyDialog:
         self.omega = omega
         self._refreshing = False
         self.closed = False
+        # Layout and Style models shared by every field row (never changed per row)
+        self.shared = {
+            "value": w.Layout(width="130px", flex="0 0 auto"),
+            "message": w.Layout(min_width="0px", flex="1 1 auto"),
+            "label": w.Layout(width="300px", flex="0 0 300px"),
+            "row": w.Layout(),
+            "nominal_style": TextStyle(background=NOMINAL_BACKGROUND),
+            "variation_style": TextStyle(background="white"),
+            "html_style": HTMLStyle(),
+            "label_style": LabelStyle(),
+        }
         self.rows: dict[str, FieldRow] = LazyRows(self)
         self.built: set[str] = set()
         self._blocks: dict[str, Callable[[int], w.Widget]] = {}
@@ -473,15 +483,13 @@ class UncertaintyDialog:
             fr, ze = ed.fields("Flex Modes", n)
             rf, rz = FieldRow(self, fr, compact=True), FieldRow(self, ze, compact=True)
             self.rows[fr.key], self.rows[ze.key] = rf, rz
-            for r in (rf, rz):
-                r.variation.layout = w.Layout(width="130px")
-                r.nominal.layout = w.Layout(width="130px")
+            sh = self.shared
             cells += [
-                w.Label(str(n)),
+                w.Label(str(n), layout=sh["row"], style=sh["label_style"]),
                 rf.nominal,
-                w.VBox([rf.variation, rf.message]),
+                w.VBox([rf.variation, rf.message], layout=sh["row"]),
                 rz.nominal,
-                w.VBox([rz.variation, rz.message]),
+                w.VBox([rz.variation, rz.message], layout=sh["row"]),
             ]
         grid = w.GridBox(
             cells,
