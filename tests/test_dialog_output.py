@@ -87,21 +87,33 @@ def test_the_mu_chart_grows_before_the_run_ends(ticked_run):
 def test_live_chart_draws_log_axes_with_the_mu_1_line():
     from ifl_nb.widgets.figures import LiveMuChart
 
-    chart = LiveMuChart(min_interval=1e9)
-    assert chart.add("pitch", "real", 2.0, 0.8, 0.0)[:8] == PNG  # the first point draws
-    assert chart.add("pitch", "real", 0.5, 0.9, 0.7) is None  # then at most every interval
+    got = []
+    drawn = threading.Event()
+    chart = LiveMuChart(min_interval=0.05)
+    chart.add("pitch", "real", 2.0, 0.8, 0.0)
+    chart.start(lambda png: (got.append(png), drawn.set()))
+    assert drawn.wait(30) and got[0][:8] == PNG  # the drawing thread drew the first point
+    chart.add("pitch", "real", 0.5, 0.9, 0.7)
     chart.add("pitch", "complex", 0.5, 1.2, 1.1)
-    assert chart.n_points == 3
+    t0 = time.perf_counter()
+    while chart.drawings < 2 and time.perf_counter() - t0 < 30:
+        time.sleep(0.01)
+    chart.stop()
+    n = len(got)
+    assert n >= 2 and chart.n_points == 3
+    chart.add("pitch", "real", 5.0, 0.5, 0.4)
+    time.sleep(0.2)
+    assert len(got) == n  # stopped: nothing drawn after stop() returned
     fig = chart.figure()
     (ax,) = fig.axes
     assert ax.get_xscale() == "log" and ax.get_yscale() == "log"
     assert any(ln.get_gid() == "mu=1" for ln in ax.get_lines())
     real_up = [ln for ln in ax.get_lines() if ln.get_label() == "real Δ upper"][0]
-    np.testing.assert_array_equal(real_up.get_xdata(), [0.5, 2.0])  # sorted by frequency
-    np.testing.assert_array_equal(real_up.get_ydata(), [0.9, 0.8])
+    np.testing.assert_array_equal(real_up.get_xdata(), [0.5, 2.0, 5.0])  # sorted by frequency
+    np.testing.assert_array_equal(real_up.get_ydata(), [0.9, 0.8, 0.5])
     labels = [ln.get_label() for ln in ax.get_lines()]
     assert "complex Δ upper" in labels and "complex Δ lower" in labels
-    assert "2 frequencies" not in ax.get_title() and "3 frequencies solved" in ax.get_title()
+    assert "4 frequencies solved" in ax.get_title()
 
 
 def test_on_point_only_observes():

@@ -627,13 +627,14 @@ class UncertaintyDialog:
         # the output option as it is when Run is pressed
         self._write_to = self.model_folder.value if self.write_model.value else None
         # the charts of this Run, drawn as the results come (updated in place at the end)
-        self.live = LiveMuChart()
         self.charts = {}
         for name in ("mu", "nichols", "bode"):
             img = w.Image(format="png", layout=w.Layout(max_width="700px", display="none"))
             img.add_class("ifl-plot-" + name)
             self.charts[name] = img
         self.output.children = list(self.charts.values())
+        mu_img = self.charts["mu"]
+        self.live = LiveMuChart().start(lambda png: _show_image(mu_img, png))
         self.job = BackgroundRun(
             lambda progress: ed.run(
                 progress=progress, omega=omega, on_point=self._point, on_loops=self._loops
@@ -656,9 +657,7 @@ class UncertaintyDialog:
     def _point(self, part: str, kind: str, omega: float, upper: float, lower: float) -> None:
         """A μ frequency solved (worker thread): the live μ chart grows."""
         try:
-            png = self.live.add(part, kind, omega, upper, lower)
-            if png is not None:
-                _show_image(self.charts["mu"], png)
+            self.live.add(part, kind, omega, upper, lower)  # drawn by the chart's thread
         except Exception:  # noqa: S110 - a failing chart must not stop the Run
             pass
 
@@ -682,6 +681,8 @@ class UncertaintyDialog:
         self.progress_text.value = state.text
 
     def _run_done(self, job: BackgroundRun) -> None:
+        if self.live is not None:
+            self.live.stop()  # no live frame after this: the final charts replace it
         if job.cancelled:
             result = RunResult(
                 False, f"Run cancelled after {job.seconds:.1f} s: no result", cancelled=True

@@ -8,6 +8,7 @@ from __future__ import annotations
 import io
 import threading
 import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -92,19 +93,28 @@ class LiveMuChart:
     complex Δ; upper and lower bounds) as the frequencies are solved, on the notebooks'
     log axes with the μ = 1 line (:func:`ifl_nb.plots.plot_mu`, one axes per part).
 
-    `add` may be called from any thread (the Run's worker); it returns a new PNG at most
-    every ``min_interval`` seconds (None otherwise), `png` draws the points so far.
+    `add` only records a point (any thread; the Run's worker calls it, so it must not
+    slow the solver).  `start` runs a drawing thread that hands ``on_png(png)`` a new
+    chart whenever points came in, at most every ``min_interval`` seconds and leaving
+    at least ``4 x`` the last drawing's time between two drawings (the drawing takes at
+    most a fifth of the time from the solver); `stop` ends it: no ``on_png`` after it
+    returns.
 
     Parameters
     ----------
-    min_interval : seconds between two drawings made by `add`.
+    min_interval : shortest time between two drawings, seconds.
     """
 
     def __init__(self, min_interval: float = 0.5) -> None:
         self.min_interval = float(min_interval)
         self._lock = threading.Lock()
         self._points: dict[str, dict[str, list[tuple[float, float, float]]]] = {}
-        self._last = -np.inf
+        self._dirty = threading.Event()
+        self._stopped = threading.Event()
+        self._emit = threading.Lock()
+        self._thread: threading.Thread | None = None
+        self.drawings = 0  # number of charts handed to on_png
+        self.draw_seconds = 0.0  # time spent drawing them
 
     @property
     def n_points(self) -> int:
@@ -124,17 +134,53 @@ class LiveMuChart:
                 out[part][f"{kind} Δ"] = (arr[:, 0], arr[:, 1:])
         return out
 
-    def add(self, part: str, kind: str, omega: float, upper: float, lower: float) -> bytes | None:
-        """Record one solved frequency; a PNG of the chart when it is time to redraw."""
+    def add(self, part: str, kind: str, omega: float, upper: float, lower: float) -> None:
+        """Record one solved frequency (the drawing thread draws it soon)."""
         with self._lock:
             self._points.setdefault(part, {}).setdefault(kind, []).append(
                 (float(omega), float(upper), float(lower))
             )
-            now = time.perf_counter()
-            if now - self._last < self.min_interval:
-                return None
-            self._last = now
-        return self.png()
+        self._dirty.set()
+
+    def start(self, on_png: Callable[[bytes], None]) -> LiveMuChart:
+        """Start the drawing thread; ``on_png(png)`` receives each new chart."""
+        self._thread = threading.Thread(
+            target=self._draw_loop, args=(on_png,), name="ifl-live-mu", daemon=True
+        )
+        self._thread.start()
+        return self
+
+    def stop(self, timeout: float = 5.0) -> None:
+        """Stop drawing: once this returns, ``on_png`` is not called again."""
+        self._stopped.set()
+        self._dirty.set()
+        with self._emit:  # waits for a chart being handed over
+            pass
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join(timeout)
+
+    def _draw_loop(self, on_png: Callable[[bytes], None]) -> None:
+        while not self._stopped.is_set():
+            self._dirty.wait()
+            if self._stopped.is_set():
+                return
+            self._dirty.clear()
+            t0 = time.perf_counter()
+            try:
+                png = self.png()
+            except Exception:  # noqa: S112 - a failing drawing must not end the live chart
+                continue
+            spent = time.perf_counter() - t0
+            with self._emit:
+                if self._stopped.is_set():
+                    return
+                try:
+                    on_png(png)
+                except Exception:  # noqa: S110 - the view's problem, not the Run's
+                    pass
+                self.drawings += 1
+                self.draw_seconds += spent
+            self._stopped.wait(max(self.min_interval, 4.0 * spent))
 
     def figure(self):
         """The chart of the points so far (a matplotlib Figure)."""
