@@ -5,8 +5,10 @@ its set (`ifl_nb.widgets.open_dialog`, the example's own μ grid), clicks Run an
 printing
 
 * ``open``      -- building the dialog's widgets (Python side),
-* ``first mu``  -- from the click to the first μ frequency on the live chart,
-* ``verdict``   -- from the click to the verdict line (the Run's end),
+* ``first mu``  -- from the click to the first μ frequency solved (given to the live chart),
+* ``drawn``     -- from the click to the first live μ chart on screen (its Image widget),
+* ``verdict``   -- from the click to the verdict line (the Run's end), with the number of
+  live μ charts drawn meanwhile and the time spent drawing them,
 
 and, as the peer measured in the same run, ``analyse`` -- the same analysis called
 directly (`ifl_nb.robustness.analyse`, as the notebooks do), without the dialog.  The
@@ -68,26 +70,35 @@ def time_dialog(stem: str, timeout: float = 3600.0) -> dict[str, float | str]:
     d.buttons["run"].click()
     live = d.live
 
+    t_chart: list[float] = []
+
     def watch() -> None:
         while not d.job.done.is_set():
-            if live.n_points:
+            if live.n_points and not t_first:
                 t_first.append(time.perf_counter() - t_click)
-                first.set()
-                return
+            if d.charts["mu"].value and not t_chart:
+                t_chart.append(time.perf_counter() - t_click)
+            if t_first and t_chart:
+                break
             time.sleep(0.02)
+        first.set()
 
     threading.Thread(target=watch, daemon=True).start()
     if not d.job.join(timeout):
         d.on_cancel()
-        return {"open": t_open, "first mu": float("nan"), "verdict": float("nan"), "v": "timeout"}
+        nan = float("nan")
+        return {"open": t_open, "first mu": nan, "chart": nan, "verdict": nan, "v": "timeout",
+                "live": ""}  # fmt: skip
     t_verdict = time.perf_counter() - t_click
     first.wait(1.0)
     run = d.last_run
     return {
         "open": t_open,
         "first mu": t_first[0] if t_first else float("nan"),
+        "chart": t_chart[0] if t_chart else float("nan"),
         "verdict": t_verdict,
         "v": run.verdict if run.ok else f"failed: {run.message[:60]}",
+        "live": f"{live.drawings} live charts, {live.draw_seconds:.1f} s drawing",
     }
 
 
@@ -110,13 +121,17 @@ def main() -> None:
     _dialog_module()
     import ifl_nb.robustness  # noqa: F401
 
-    print(f"{'file':14s} {'open':>7s} {'first mu':>9s} {'verdict':>8s} {'analyse':>8s}  verdict")
+    print(
+        f"{'file':14s} {'open':>7s} {'first mu':>9s} {'drawn':>7s} {'verdict':>8s} "
+        f"{'analyse':>8s}  verdict"
+    )
     for stem in args.files:
         r = time_dialog(stem)
         peer = float("nan") if args.no_peer else time_analyse(stem)
         print(
-            f"{stem:14s} {r['open']:6.2f}s {r['first mu']:8.1f}s {r['verdict']:7.1f}s "
-            f"{peer:7.1f}s  {r['v']}",
+            f"{stem:14s} {r['open']:6.2f}s {r['first mu']:8.1f}s {r['chart']:6.1f}s "
+            f"{r['verdict']:7.1f}s "
+            f"{peer:7.1f}s  {r['v']} ({r['live']})",
             flush=True,
         )
 
