@@ -288,3 +288,92 @@ def test_type_save_and_run_in_chromium(tmp_path):
         except subprocess.TimeoutExpired:
             proc.kill()
         log.close()
+
+
+CMG_FILE = ROOT / "data" / "FlexSc_4CMG.Inp"
+CMG = "Flexible Agile Spacecraft with 4 SG-CMG (Uncertainties)"
+CMG_SET = "Uncertainties for Flexible Agile Spacecraft with 4 SG-CMG"
+#: Visible text elements of the dialog whose text is wider than their box (clipped).
+CLIPPED_JS = """() => {
+  const out = [];
+  for (const el of document.querySelectorAll('.ifl-dialog *')) {
+    if (!el.offsetParent) continue;
+    const tab = el.classList.contains('lm-TabBar-tabLabel');
+    if (el.children.length && !tab) continue;
+    const t = (el.innerText || '').trim();
+    if (t && el.scrollWidth > el.clientWidth + 1) out.push(t);
+  }
+  return out;
+}"""
+
+
+def test_cmg_file_opens_with_whole_labels_and_a_fixed_flex_header(tmp_path):
+    """The CMG file's dialog (tabs built when first shown): the time from the page to the
+    fields, no clipped label or tab title, the flex grid's header (with units) stays in
+    place while its rows scroll."""
+    sync_playwright = _requirements()
+    inp = tmp_path / "FlexSc_4CMG.Inp"
+    shutil.copyfile(CMG_FILE, inp)
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [
+        nbformat.v4.new_code_cell(
+            "import sys\n"
+            f"sys.path.insert(0, {str(ROOT / 'tests')!r})\n"
+            "from treeimport import widgets_from_this_tree\n"
+            "widgets_from_this_tree()\n"
+            "from ifl_nb.widgets import open_dialog\n"
+            f"open_dialog({str(inp)!r}, {CMG!r}, {CMG_SET!r})"
+        )
+    ]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3"}
+    nbformat.write(nb, tmp_path / "dialog.ipynb")
+    port, token = _free_port(), secrets.token_hex(16)
+    log = open(tmp_path / "voila.log", "w")  # noqa: SIM115
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "voila", "dialog.ipynb", "--no-browser", f"--port={port}",
+         "--Voila.ip=127.0.0.1", f"--token={token}"],
+        cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT,
+        env={**os.environ, "MPLBACKEND": "Agg"},
+    )  # fmt: skip
+    try:
+        _wait_port(port, proc)
+        with sync_playwright() as pw:
+            browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+            try:
+                page = browser.new_page(viewport={"width": 1000, "height": 900})
+                t0 = time.perf_counter()
+                page.goto(f"http://127.0.0.1:{port}/?token={token}", timeout=240_000)
+                t_page = time.perf_counter()
+                page.wait_for_selector(".ifl-variation input", timeout=240_000)
+                t_open = time.perf_counter() - t_page
+                print(
+                    f"\nbrowser, CMG file: fields shown {t_open:.1f} s after the page "
+                    f"({time.perf_counter() - t0:.1f} s after the request, the kernel's "
+                    "start and the notebook's run included)"
+                )
+                assert t_open < 15.0  # the issue's 1.5 s is measured on a quiet machine
+                assert page.evaluate(CLIPPED_JS) == []
+                t1 = time.perf_counter()
+                page.click(".lm-TabBar-tab:has-text('Flex Modes')")
+                page.wait_for_selector(".ifl-flex-grid:visible", timeout=60_000)
+                print(f"browser, CMG file: Flex Modes tab built and shown in "
+                      f"{time.perf_counter() - t1:.1f} s")  # fmt: skip
+                head = page.inner_text(".ifl-flex-header")
+                assert "Mode Frequency (rad/sec)" in head and "Frequ. Variation (rad/sec)" in head
+                top = page.locator(".ifl-flex-header").bounding_box()["y"]
+                page.evaluate("document.querySelector('.ifl-flex-grid').scrollTop = 600")
+                page.wait_for_function(
+                    "document.querySelector('.ifl-flex-grid').scrollTop > 0", timeout=10_000
+                )
+                assert page.locator(".ifl-flex-header").bounding_box()["y"] == top
+                assert page.locator(".ifl-flex-header").is_visible()
+                assert page.evaluate(CLIPPED_JS) == []
+            finally:
+                browser.close()
+    finally:
+        proc.terminate()
+        try:
+            proc.wait(timeout=20)
+        except subprocess.TimeoutExpired:
+            proc.kill()
+        log.close()
