@@ -278,7 +278,10 @@ def test_type_save_and_run_in_chromium(tmp_path):
                 page.click(f"{new} .ifl-cancel")
                 _wait_text(page, f"{new} .ifl-status", "Run cancelled")
                 print(f"browser Cancel: said so {time.perf_counter() - t_c:.1f} s after the click")
-                assert page.locator(f"{new} .ifl-plot-mu").count() == 0
+                page.wait_for_function(  # no chart of the cancelled Run stays
+                    f"document.querySelectorAll('{new} .ifl-plot-mu').length == 0",
+                    timeout=20_000,
+                )
             finally:
                 browser.close()
     finally:

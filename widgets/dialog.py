@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import html
 import re
+import threading
 from collections.abc import Callable
 from pathlib import Path
 
@@ -23,6 +24,8 @@ from ifl_nb.fields import dialog_rows, dialog_tabs
 NOMINAL_BACKGROUND = "#d6ecff"
 #: Columns of the flex-mode grid and of its fixed header (the same, so they line up).
 FLEX_COLUMNS = "100px 215px 230px 170px 230px"
+#: Seconds after opening when the analysis modules start to be imported (background).
+PRELOAD_DELAY = 2.0
 #: Label of the "new set" choice in the picker (also accepted as ``uncertainties=``).
 CREATE_NEW = "Create New"
 
@@ -365,6 +368,11 @@ class UncertaintyDialog:
         )
         self.widget.add_class("ifl-dialog")
         editor.observe(self._model_changed)
+        # the analysis' imports (seconds on a first Run) in the background, once the
+        # browser has had time to draw the dialog
+        preload = threading.Timer(PRELOAD_DELAY, _preload_analysis)
+        preload.daemon = True
+        preload.start()
 
     # --------------------------------------------------------------------- building
     def build_tab(self, tab: str) -> w.VBox:
@@ -742,6 +750,13 @@ def _import_analysis() -> None:
 def _show_image(img: w.Image, png: bytes) -> None:
     img.value = png
     img.layout.display = None
+
+
+def _preload_analysis() -> None:
+    try:
+        _import_analysis()
+    except Exception:  # noqa: S110 - Run imports them again and reports a failure
+        pass
 
 
 def _result_widgets(result, charts: dict[str, w.Image] | None = None) -> list[w.Widget]:
