@@ -7,15 +7,25 @@ in `ifl_nb.editor.UncertaintyEditor`; the widgets call its methods and show its 
 from __future__ import annotations
 
 import html
+import re
+import threading
+from collections.abc import Callable
 from pathlib import Path
 
 import ipywidgets as w
+from ifl_nb.widgets.figures import LiveMuChart
 from ifl_nb.widgets.worker import BackgroundRun, RunState
+from ipywidgets.widgets.widget_string import HTMLStyle, LabelStyle, TextStyle
 
-from ifl_nb.editor import TABS, RunResult, UncertaintyEditor, ValidationResult
+from ifl_nb.editor import TABS, ModelFiles, RunResult, UncertaintyEditor, ValidationResult
+from ifl_nb.fields import dialog_rows, dialog_tabs
 
 #: Background of the read-only nominal fields (the seed's "light blue").
 NOMINAL_BACKGROUND = "#d6ecff"
+#: Columns of the flex-mode grid and of its fixed header (the same, so they line up).
+FLEX_COLUMNS = "100px 215px 230px 170px 230px"
+#: Seconds after opening when the analysis modules start to be imported (background).
+PRELOAD_DELAY = 2.0
 #: Label of the "new set" choice in the picker (also accepted as ``uncertainties=``).
 CREATE_NEW = "Create New"
 
@@ -41,7 +51,9 @@ _SUMMARY = (
 _CSS = """<style>
 .ifl-dialog .lm-TabBar-content, .ifl-dialog .p-TabBar-content { flex-wrap: wrap; }
 .ifl-dialog .lm-TabBar-tab, .ifl-dialog .p-TabBar-tab {
-  flex: 0 0 auto; min-width: 0; max-width: none; }
+  flex: 0 0 auto !important; min-width: 0 !important; max-width: none !important; }
+.ifl-dialog .lm-TabBar-tabLabel, .ifl-dialog .p-TabBar-tabLabel {
+  overflow: visible !important; text-overflow: clip !important; }
 .ifl-dialog .ifl-nominal input, .ifl-dialog .ifl-nominal input:disabled {
   color: #1a1a1a !important; opacity: 1 !important; }
 </style>"""
@@ -71,33 +83,31 @@ class FieldRow:
         self.key = f.key
         self.dialog = dialog
         self.result: ValidationResult | None = None  # of the last typed text
+        shared = dialog.shared  # one Layout / Style model for all the rows (fewer models)
         self.nominal = w.Text(
             value=f"{f.nominal:.7g}",
             disabled=True,
-            style={"background": NOMINAL_BACKGROUND},
-            layout=w.Layout(width="130px"),
+            style=shared["nominal_style"],
+            layout=shared["value"],
         )
         self.nominal.add_class("ifl-nominal")
         self.variation = w.Text(
-            value=fmt(f.variation),
-            style={"background": "white"},
-            layout=w.Layout(width="130px"),
+            value=fmt(f.variation), style=shared["variation_style"], layout=shared["value"]
         )
         self.variation.add_class("ifl-variation")
         self.variation.add_class("ifl-key-" + _css_key(f.key))
-        self.message = w.HTML(value="", layout=w.Layout(min_width="0px"))
+        self.message = w.HTML(value="", layout=shared["message"], style=shared["html_style"])
         self.variation.observe(self._typed, names="value")
         self.label: w.HTML | None = None
         self.box: w.HBox | None = None
         if not compact:  # the flex grid has its own column headings
             label = f"{f.label} ({f.unit})" if f.unit and f.unit != "-" else f.label
             self.label = w.HTML(
-                value=html.escape(label), layout=w.Layout(width="300px", flex="0 0 300px")
+                value=html.escape(label), layout=shared["label"], style=shared["html_style"]
             )
-            self.nominal.layout.flex = "0 0 auto"
-            self.variation.layout.flex = "0 0 auto"
-            self.message.layout.flex = "1 1 auto"
-            self.box = w.HBox([self.label, self.nominal, self.variation, self.message])
+            self.box = w.HBox(
+                [self.label, self.nominal, self.variation, self.message], layout=shared["row"]
+            )
 
     def _typed(self, change) -> None:
         if self.dialog._refreshing:
@@ -125,6 +135,46 @@ def _css_key(key: str) -> str:
     return "".join(c if c.isalnum() else "-" for c in key)
 
 
+#: (dataset group, attribute) of a field key (("mass", "ixx"), ("aero", "cl_beta")) -> its tab
+_TAB_OF_FIELD = {
+    (dialog_rows(t)[0], spec[0].split("[")[0]): t
+    for t in TABS
+    if t in dialog_tabs()
+    for spec in dialog_rows(t)[1]
+}
+
+
+class LazyTabs(dict):
+    """``UncertaintyDialog.nav``: tab -> its (Previous, Next) buttons; asking for a tab not
+    built yet builds it."""
+
+    def __init__(self, dialog: UncertaintyDialog) -> None:
+        super().__init__()
+        self._dialog = dialog
+
+    def __missing__(self, tab: str):
+        if tab in TABS and self._dialog.editor.tab_available(tab):
+            self._dialog.build_tab(tab)
+        if dict.__contains__(self, tab):
+            return dict.__getitem__(self, tab)
+        raise KeyError(tab)
+
+
+class LazyRows(dict):
+    """``UncertaintyDialog.rows``: field key -> `FieldRow`, the rows built so far; asking
+    for the row of a tab not built yet builds that tab (``key in rows`` does not)."""
+
+    def __init__(self, dialog: UncertaintyDialog) -> None:
+        super().__init__()
+        self._dialog = dialog
+
+    def __missing__(self, key: str) -> FieldRow:
+        self._dialog._build_for_key(key)
+        if dict.__contains__(self, key):
+            return dict.__getitem__(self, key)
+        raise KeyError(key)
+
+
 class UncertaintyDialog:
     """The dialog on one `UncertaintyEditor`.  ``.widget`` is the displayable VBox.
 
@@ -138,11 +188,27 @@ class UncertaintyDialog:
     ``comments`` (Textarea), ``exit_confirm`` (the "unsaved edits" row; ``exit_yes`` /
     ``exit_no``), ``nav`` (tab -> (Previous, Next) buttons of the multi-item tabs),
     ``item`` (tab -> the item shown), ``last_save`` / ``last_run`` (the model's last
-    `SaveResult` / `RunResult`).
+    `SaveResult` / `RunResult`), ``write_model`` (Checkbox "also write the uncertain model
+    to a systems file and an m-file"), ``model_folder`` (Text, default the ``.Inp``'s
+    folder), ``model_message`` (HTML: what was written where, or why not), ``last_files``
+    (the `ModelFiles` of the last Run; None when not asked), ``live`` (the
+    `ifl_nb.widgets.figures.LiveMuChart` of the last Run), ``charts`` (name -> the Image
+    widget of "mu", "nichols", "bode", updated in place), ``built`` (the tabs whose
+    widgets exist).
+
+    A tab's widgets (and a multi-item tab's items) are built when first shown; ``rows``
+    and ``nav`` build a tab when one of its fields or buttons is asked for (``key in
+    rows`` only tells whether it is built).  The values live in the model, so Update and
+    Save see every edit whether its tab was opened or not.
 
     Run works in a background thread (`ifl_nb.widgets.worker.BackgroundRun`): the kernel
     stays free, the progress bar shows the step and the time left, Cancel stops it within
-    a second.  ``job.join()`` waits for its end (tests).
+    a second.  The μ chart grows as the grid's frequencies are solved (redrawn at most
+    twice a second), Nichols and Bode appear as soon as the loop responses are computed,
+    and the final charts replace them in the same widgets.  With ``write_model`` ticked
+    (when Run is pressed), the Run's uncertain model is written as Flixan's Run does
+    (`ifl_nb.editor.UncertaintyEditor.write_model`).  ``job.join()`` waits for its end
+    (tests).
     """
 
     def __init__(self, editor: UncertaintyEditor, *, omega=None) -> None:
@@ -150,14 +216,30 @@ class UncertaintyDialog:
         self.omega = omega
         self._refreshing = False
         self.closed = False
-        self.rows: dict[str, FieldRow] = {}
+        # Layout and Style models shared by every field row (never changed per row)
+        self.shared = {
+            "value": w.Layout(width="130px", flex="0 0 auto"),
+            "message": w.Layout(min_width="0px", flex="1 1 auto"),
+            "label": w.Layout(width="300px", flex="0 0 300px"),
+            "row": w.Layout(),
+            "nominal_style": TextStyle(background=NOMINAL_BACKGROUND),
+            "variation_style": TextStyle(background="white"),
+            "html_style": HTMLStyle(),
+            "label_style": LabelStyle(),
+        }
+        self.rows: dict[str, FieldRow] = LazyRows(self)
+        self.built: set[str] = set()
+        self._blocks: dict[str, Callable[[int], w.Widget]] = {}
         self.item: dict[str, int] = {}
-        self.nav: dict[str, tuple[w.Button, w.Button]] = {}
+        self.nav: dict[str, tuple[w.Button, w.Button]] = LazyTabs(self)
         self.last_run = None
         self.last_save = None
         self.status_text = ""
         self.verdict_text = ""
         self.job: BackgroundRun | None = None
+        self._write_to: str | None = None
+        self.live: LiveMuChart | None = None
+        self.charts: dict[str, w.Image] = {}
 
         self.title = w.Text(
             value=editor.title,
@@ -177,11 +259,22 @@ class UncertaintyDialog:
             layout=w.Layout(grid_template_columns="repeat(4, 250px)"),
         )
 
+        # a tab's widgets are built when it is first shown (or a field of it is asked for
+        # through ``rows``): the CMG file's ~3,100 widgets are not all built at open time
         self.tab = w.Tab()
-        panels = [self._panel(t) for t in TABS]
-        self.tab.children = panels
+        holders = []
+        for t in TABS:
+            holder = w.VBox([])
+            holder.add_class("ifl-tab-" + _css_key(t))
+            holders.append(holder)
+        self.tab.children = holders
         for i, t in enumerate(TABS):
             self.tab.set_title(i, t)
+        for t in TABS:  # the cheap ones at once: a "no such component" line, the comments
+            if not editor.tab_available(t) or t == "User Comments":
+                self.build_tab(t)
+        self.build_tab(TABS[self.tab.selected_index or 0])
+        self.tab.observe(self._tab_shown, names="selected_index")
 
         self.buttons = {
             "update": w.Button(description="Update Data"),
@@ -229,18 +322,45 @@ class UncertaintyDialog:
         self.exit_confirm.add_class("ifl-exit-confirm")
         self.output = w.VBox([])
         self.output.add_class("ifl-output")
+        # Flixan's Run output: the uncertain model to a systems file and an m-file
+        folder = editor.model_folder()
+        self.write_model = w.Checkbox(
+            value=False,
+            description="Also write the uncertain model to a systems file (.Qdr) and an m-file",
+            indent=False,
+            layout=w.Layout(width="auto"),
+        )
+        self.write_model.add_class("ifl-write-model")
+        self.model_folder = w.Text(
+            value="" if folder is None else str(folder),
+            placeholder="folder of the systems file and the m-file",
+            description="in folder",
+            style={"description_width": "initial"},
+            layout=w.Layout(width="520px"),
+        )
+        self.model_folder.add_class("ifl-model-folder")
+        self.model_message = w.HTML(value="")
+        self.model_message.add_class("ifl-model-files")
+        self.last_files: ModelFiles | None = None
 
         self.widget = w.VBox(
             [
                 w.HTML(_CSS + "<b>Flight Vehicle Parameter Uncertainties</b>"),
-                w.HBox([w.Label("Uncertainties Title"), self.title]),
+                w.HBox(
+                    [
+                        w.Label("Uncertainties Title", layout=w.Layout(flex="0 0 auto")),
+                        self.title,
+                    ]
+                ),
                 checks,
                 self.tab,
                 w.HBox(list(self.buttons.values())),
+                w.HBox([self.write_model, self.model_folder]),
                 self.exit_confirm,
                 w.HBox([self.progress, self.cancel, self.progress_text]),
                 self.status,
                 self.verdict,
+                self.model_message,
                 self.text,
                 self.apply,
                 self.output,
@@ -248,8 +368,40 @@ class UncertaintyDialog:
         )
         self.widget.add_class("ifl-dialog")
         editor.observe(self._model_changed)
+        # the analysis' imports (seconds on a first Run) in the background, once the
+        # browser has had time to draw the dialog
+        preload = threading.Timer(PRELOAD_DELAY, _preload_analysis)
+        preload.daemon = True
+        preload.start()
 
     # --------------------------------------------------------------------- building
+    def build_tab(self, tab: str) -> w.VBox:
+        """Build the widgets of ``tab`` (once; shown tabs are built on their own) and
+        return its panel (``tab.children[i]``)."""
+        holder = self.tab.children[TABS.index(tab)]
+        if tab not in self.built:
+            self.built.add(tab)
+            holder.children = self._panel(tab).children
+        return holder
+
+    def _tab_shown(self, change) -> None:
+        i = change["new"]
+        if i is not None and 0 <= i < len(TABS):
+            self.build_tab(TABS[i])
+
+    def _build_for_key(self, key: str) -> None:
+        """Build the tab (and item) that holds field ``key`` (`LazyRows`)."""
+        m = re.match(r"^([a-z_]+)(?:\[(\d+)\])?\.([a-z_0-9]+)", key)
+        if m is None:
+            return
+        group, index, attr = m.groups()
+        tab = "Flex Modes" if group == "flex" else _TAB_OF_FIELD.get((group, attr))
+        if tab is None or not self.editor.tab_available(tab):
+            return
+        self.build_tab(tab)
+        if tab in self._blocks and index is not None:
+            self._blocks[tab](int(index))
+
     def _panel(self, tab: str) -> w.Widget:
         ed = self.editor
         head = w.HTML(f"<b>{html.escape(ed.tab_message(tab))}</b>" if ed.tab_message(tab) else "")
@@ -286,16 +438,19 @@ class UncertaintyDialog:
     def _item_panel(self, tab: str, head, columns) -> w.Widget:
         ed = self.editor
         n = ed.item_count(tab)
-        blocks = []
-        for i in range(n):
-            rows = [self._row(f) for f in ed.fields(tab, i)]
-            blocks.append(
-                w.VBox(
+        blocks: list[w.Widget | None] = [None] * n
+
+        def block(i: int) -> w.Widget:  # an item's widgets when it is first shown
+            if blocks[i] is None:
+                rows = [self._row(f) for f in ed.fields(tab, i)]
+                blocks[i] = w.VBox(
                     [w.HTML(f"<b>{html.escape(ed.item_label(tab, i))}</b>"), columns]
                     + [r.box for r in rows]
                 )
-            )
-        holder = w.VBox([blocks[0]])
+            return blocks[i]
+
+        self._blocks[tab] = block
+        holder = w.VBox([])
         noun = _ITEM_NOUN.get(tab, "Item")
         prev_b = w.Button(description=f"Previous {noun}")
         next_b = w.Button(description=f"Next {noun}")
@@ -305,7 +460,7 @@ class UncertaintyDialog:
 
         def show(i: int) -> None:
             self.item[tab] = i % n
-            holder.children = [blocks[self.item[tab]]]
+            holder.children = [block(self.item[tab])]
             prev_b.disabled = n == 1
             next_b.disabled = n == 1
 
@@ -316,35 +471,38 @@ class UncertaintyDialog:
         return w.VBox([head, w.HBox([prev_b, next_b]), holder])
 
     def _flex_grid(self) -> w.Widget:
+        """The modes' grid: a fixed header (titles with units) above the scrolled rows."""
         ed = self.editor
-        cells: list[w.Widget] = [
-            w.HTML(f"<b>{t}</b>")
-            for t in (
-                "Mode Num",
-                "Mode Frequency",
-                "Frequ. Variation",
-                "Mode Damping",
-                "Damp. Variation",
-            )
-        ]
+        fr1, ze1 = ed.fields("Flex Modes", 1)
+        titles = (
+            "Mode Num",
+            f"Mode Frequency ({fr1.unit})",
+            f"Frequ. Variation ({fr1.unit})",
+            f"Mode Damping ({ze1.unit})",
+            f"Damp. Variation ({ze1.unit})",
+        )
+        header = w.GridBox(
+            [w.HTML(f"<b>{html.escape(t)}</b>") for t in titles],
+            layout=w.Layout(grid_template_columns=FLEX_COLUMNS),
+        )
+        header.add_class("ifl-flex-header")
+        cells: list[w.Widget] = []
         for n in range(1, ed.n_modes + 1):
             fr, ze = ed.fields("Flex Modes", n)
             rf, rz = FieldRow(self, fr, compact=True), FieldRow(self, ze, compact=True)
             self.rows[fr.key], self.rows[ze.key] = rf, rz
-            for r in (rf, rz):
-                r.variation.layout = w.Layout(width="110px")
-                r.nominal.layout = w.Layout(width="110px")
+            sh = self.shared
             cells += [
-                w.Label(str(n)),
+                w.Label(str(n), layout=sh["row"], style=sh["label_style"]),
                 rf.nominal,
-                w.VBox([rf.variation, rf.message]),
+                w.VBox([rf.variation, rf.message], layout=sh["row"]),
                 rz.nominal,
-                w.VBox([rz.variation, rz.message]),
+                w.VBox([rz.variation, rz.message], layout=sh["row"]),
             ]
         grid = w.GridBox(
             cells,
             layout=w.Layout(
-                grid_template_columns="70px 120px 200px 120px 200px",
+                grid_template_columns=FLEX_COLUMNS,
                 max_height="420px",
                 overflow="auto",
             ),
@@ -356,6 +514,7 @@ class UncertaintyDialog:
                     "Enter the frequency (3rd column) and damping (5th column) variations of "
                     "the modes that dominate the flex dynamics."
                 ),
+                header,
                 grid,
             ]
         )
@@ -458,7 +617,9 @@ class UncertaintyDialog:
         self._say("")
         self._set_verdict("", True)
         self.output.children = []
+        self.model_message.value = ""
         self.last_run = None
+        self.last_files = None
         refused = self.editor.refusal("run")
         if refused:
             self._finish(RunResult(False, refused))
@@ -471,8 +632,21 @@ class UncertaintyDialog:
         self.cancel.disabled = False
         self.cancel.layout.display = None
         ed, omega = self.editor, self.omega
+        # the output option as it is when Run is pressed
+        self._write_to = self.model_folder.value if self.write_model.value else None
+        # the charts of this Run, drawn as the results come (updated in place at the end)
+        self.charts = {}
+        for name in ("mu", "nichols", "bode"):
+            img = w.Image(format="png", layout=w.Layout(max_width="700px", display="none"))
+            img.add_class("ifl-plot-" + name)
+            self.charts[name] = img
+        self.output.children = list(self.charts.values())
+        mu_img = self.charts["mu"]
+        self.live = LiveMuChart().start(lambda png: _show_image(mu_img, png))
         self.job = BackgroundRun(
-            lambda progress: ed.run(progress=progress, omega=omega),
+            lambda progress: ed.run(
+                progress=progress, omega=omega, on_point=self._point, on_loops=self._loops
+            ),
             on_progress=self._show_progress,
             on_done=self._run_done,
             prepare=_import_analysis,
@@ -488,11 +662,35 @@ class UncertaintyDialog:
         self.progress_text.value = "cancelling"
         self.job.cancel()
 
+    def _point(self, part: str, kind: str, omega: float, upper: float, lower: float) -> None:
+        """A μ frequency solved (worker thread): the live μ chart grows."""
+        try:
+            self.live.add(part, kind, omega, upper, lower)  # drawn by the chart's thread
+        except Exception:  # noqa: S110 - a failing chart must not stop the Run
+            pass
+
+    def _loops(self, loop_omega, loops) -> None:
+        """The loop-at-a-time responses computed (worker thread): Nichols and Bode now."""
+        from types import SimpleNamespace
+
+        from ifl_nb.widgets.figures import bode_figure, nichols_figure, png_of
+
+        if not loops:
+            return
+        try:
+            run = SimpleNamespace(loops=loops, loop_omega=loop_omega)
+            _show_image(self.charts["nichols"], png_of(nichols_figure(run)))
+            _show_image(self.charts["bode"], png_of(bode_figure(run)))
+        except Exception:  # noqa: S110 - a failing chart must not stop the Run
+            pass
+
     def _show_progress(self, state: RunState) -> None:
         self.progress.value = state.fraction
         self.progress_text.value = state.text
 
     def _run_done(self, job: BackgroundRun) -> None:
+        if self.live is not None:
+            self.live.stop()  # no live frame after this: the final charts replace it
         if job.cancelled:
             result = RunResult(
                 False, f"Run cancelled after {job.seconds:.1f} s: no result", cancelled=True
@@ -501,7 +699,15 @@ class UncertaintyDialog:
             result = RunResult(False, f"run failed: {type(job.error).__name__}: {job.error}")
         else:
             result = job.result
+            if result.ok and self._write_to is not None:
+                self._show_files(self.editor.write_model(result, self._write_to))
         self._finish(result)
+
+    def _show_files(self, files: ModelFiles) -> None:
+        self.last_files = files
+        color = "#1b5e20" if files.ok else "#b00020"
+        text = html.escape(files.message, quote=False)
+        self.model_message.value = f'<span style="color:{color}">{text}</span>'
 
     def _finish(self, result: RunResult) -> None:
         self.last_run = result
@@ -512,7 +718,7 @@ class UncertaintyDialog:
             except Exception as exc:  # the verdict line must not hide the result
                 line = f"(no verdict line: {type(exc).__name__}: {exc})"
             self._set_verdict(line, result.verdict == "robust")
-        self.output.children = _result_widgets(result)
+        self.output.children = _result_widgets(result, self.charts)
         self.progress.layout.display = "none"
         self.progress_text.value = ""
         self.cancel.layout.display = "none"
@@ -541,16 +747,33 @@ def _import_analysis() -> None:
     example_modules()
 
 
-def _result_widgets(result) -> list[w.Widget]:
-    """The run's report: its message, then the μ, Nichols and Bode charts as images."""
+def _show_image(img: w.Image, png: bytes) -> None:
+    img.value = png
+    img.layout.display = None
+
+
+def _preload_analysis() -> None:
+    try:
+        _import_analysis()
+    except Exception:  # noqa: S110 - Run imports them again and reports a failure
+        pass
+
+
+def _result_widgets(result, charts: dict[str, w.Image] | None = None) -> list[w.Widget]:
+    """The run's report: its message, then the μ, Nichols and Bode charts as images (the
+    live charts' Image widgets, given, updated in place with the final charts)."""
     out: list[w.Widget] = [w.HTML(f"<pre>{html.escape(result.message)}</pre>")]
     if not result.ok:
         return out
     from ifl_nb.widgets.figures import run_pngs
 
+    charts = charts or {}
     for name, png in run_pngs(result).items():
-        img = w.Image(value=png, format="png", layout=w.Layout(max_width="700px"))
-        img.add_class("ifl-plot-" + name)
+        img = charts.get(name)
+        if img is None:
+            img = w.Image(format="png", layout=w.Layout(max_width="700px"))
+            img.add_class("ifl-plot-" + name)
+        _show_image(img, png)
         out.append(img)
     return out
 

@@ -6,15 +6,22 @@ Kept apart from the dialog so that the charts can be made (and tested) without w
 from __future__ import annotations
 
 import io
+import threading
+import time
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
 
 
-def _png(fig) -> bytes:
+def png_of(fig) -> bytes:
+    """PNG bytes of a matplotlib figure (80 dpi, as the dialog shows its charts)."""
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=80)
     return buf.getvalue()
+
+
+_png = png_of
 
 
 def _figure(**kw):
@@ -79,3 +86,116 @@ def run_pngs(run: Any) -> dict[str, bytes]:
         out["nichols"] = _png(nichols_figure(run))
         out["bode"] = _png(bode_figure(run))
     return out
+
+
+class LiveMuChart:
+    """The μ chart of a Run while it works: the points of every part and kind (real,
+    complex Δ; upper and lower bounds) as the frequencies are solved, on the notebooks'
+    log axes with the μ = 1 line (:func:`ifl_nb.plots.plot_mu`, one axes per part).
+
+    `add` only records a point (any thread; the Run's worker calls it, so it must not
+    slow the solver).  `start` runs a drawing thread that hands ``on_png(png)`` a new
+    chart whenever points came in, at most every ``min_interval`` seconds and leaving
+    at least ``4 x`` the last drawing's time between two drawings (the drawing takes at
+    most a fifth of the time from the solver); `stop` ends it: no ``on_png`` after it
+    returns.
+
+    Parameters
+    ----------
+    min_interval : shortest time between two drawings, seconds.
+    """
+
+    def __init__(self, min_interval: float = 0.5) -> None:
+        self.min_interval = float(min_interval)
+        self._lock = threading.Lock()
+        self._points: dict[str, dict[str, list[tuple[float, float, float]]]] = {}
+        self._dirty = threading.Event()
+        self._stopped = threading.Event()
+        self._emit = threading.Lock()
+        self._thread: threading.Thread | None = None
+        self.drawings = 0  # number of charts handed to on_png
+        self.draw_seconds = 0.0  # time spent drawing them
+
+    @property
+    def n_points(self) -> int:
+        """Number of (part, kind, frequency) points received."""
+        with self._lock:
+            return sum(len(v) for kinds in self._points.values() for v in kinds.values())
+
+    def curves(self) -> dict[str, dict[str, tuple[np.ndarray, np.ndarray]]]:
+        """part -> {"real Δ" / "complex Δ": (omega, bounds (n, 2))}, sorted by frequency."""
+        with self._lock:
+            snap = {p: {k: list(v) for k, v in kinds.items()} for p, kinds in self._points.items()}
+        out: dict[str, dict[str, tuple[np.ndarray, np.ndarray]]] = {}
+        for part, kinds in snap.items():
+            out[part] = {}
+            for kind, pts in kinds.items():
+                arr = np.array(sorted(pts), dtype=float).reshape(-1, 3)
+                out[part][f"{kind} Δ"] = (arr[:, 0], arr[:, 1:])
+        return out
+
+    def add(self, part: str, kind: str, omega: float, upper: float, lower: float) -> None:
+        """Record one solved frequency (the drawing thread draws it soon)."""
+        with self._lock:
+            self._points.setdefault(part, {}).setdefault(kind, []).append(
+                (float(omega), float(upper), float(lower))
+            )
+        self._dirty.set()
+
+    def start(self, on_png: Callable[[bytes], None]) -> LiveMuChart:
+        """Start the drawing thread; ``on_png(png)`` receives each new chart."""
+        self._thread = threading.Thread(
+            target=self._draw_loop, args=(on_png,), name="ifl-live-mu", daemon=True
+        )
+        self._thread.start()
+        return self
+
+    def stop(self, timeout: float = 5.0) -> None:
+        """Stop drawing: once this returns, ``on_png`` is not called again."""
+        self._stopped.set()
+        self._dirty.set()
+        with self._emit:  # waits for a chart being handed over
+            pass
+        if self._thread is not None and self._thread is not threading.current_thread():
+            self._thread.join(timeout)
+
+    def _draw_loop(self, on_png: Callable[[bytes], None]) -> None:
+        while not self._stopped.is_set():
+            self._dirty.wait()
+            if self._stopped.is_set():
+                return
+            self._dirty.clear()
+            t0 = time.perf_counter()
+            try:
+                png = self.png()
+            except Exception:  # noqa: S112 - a failing drawing must not end the live chart
+                continue
+            spent = time.perf_counter() - t0
+            with self._emit:
+                if self._stopped.is_set():
+                    return
+                try:
+                    on_png(png)
+                except Exception:  # noqa: S110 - the view's problem, not the Run's
+                    pass
+                self.drawings += 1
+                self.draw_seconds += spent
+            self._stopped.wait(max(self.min_interval, 4.0 * spent))
+
+    def figure(self):
+        """The chart of the points so far (a matplotlib Figure)."""
+        from ifl_nb.plots import plot_mu
+
+        curves = self.curves()
+        fig = _figure(figsize=(7.5, 3.2 * max(len(curves), 1)))
+        axes = fig.subplots(max(len(curves), 1), 1, squeeze=False)[:, 0]
+        for ax, (part, cv) in zip(axes, curves.items(), strict=False):
+            n = sum(len(wb[0]) for wb in cv.values())
+            # a lower bound of 0 cannot sit on the log axis: drawn from its first positive
+            shown = {k: (wb[0], np.where(wb[1] > 0, wb[1], np.nan)) for k, wb in cv.items()}
+            plot_mu(shown, ax=ax, title=f"{part}: mu so far ({n} frequencies solved)")
+        return fig
+
+    def png(self) -> bytes:
+        """PNG of `figure`."""
+        return _png(self.figure())
