@@ -304,13 +304,48 @@ def _dm_domega(a, b, c, w):
     return m, dm
 
 
+class Resolvent:
+    """``M(jω) = C (jωI - A)⁻¹ B + D`` and ``dM/dω`` of one realisation, evaluated many times.
+
+    When ``A`` is diagonalisable with a well-conditioned eigenvector matrix
+    (``cond(V) ≤ condmax``), ``M = C V diag(1/(jω - λ)) V⁻¹ B + D`` costs O(n·p·q) per
+    frequency instead of two dense solves of the n-state system; otherwise the dense
+    solves are used.
+    """
+
+    def __init__(self, a, b, c, d, condmax: float = 1e8):
+        self.a, self.b, self.c, self.d = a, b, c, d
+        self.lam = None
+        n = a.shape[0]
+        if n:
+            lam, v = np.linalg.eig(a)
+            with np.errstate(all="ignore"):
+                cond = np.linalg.cond(v)
+            if np.isfinite(cond) and cond <= condmax:
+                self.lam = lam
+                self.cv = c @ v
+                self.wb = np.linalg.solve(v, b)
+
+    def __call__(self, w: float):
+        """``(M(jω), dM/dω)``."""
+        if self.lam is None:
+            m, dm = _dm_domega(self.a, self.b, self.c, w)
+            return m + self.d, dm
+        r = 1.0 / (1j * w - self.lam)
+        m = (self.cv * r[None, :]) @ self.wb + self.d
+        dm = -1j * ((self.cv * (r * r)[None, :]) @ self.wb)
+        return m, dm
+
+
 def _eig_lr(a):
     from .lower import eig_triples
 
     return eig_triples(a)
 
 
-def real_crossing(sys, blk, q, omega0, lam0=None, *, rounds: int = 12, newton: int = 30):
+def real_crossing(
+    sys, blk, q, omega0, lam0=None, *, rounds: int = 12, newton: int = 30, resolvent=None
+):
     """Smallest scaling of a real-block direction that puts a pole on the imaginary axis.
 
     For a perturbation direction ``q`` (``(Σr) × (Σc)``, unit block norms), the loop with
@@ -319,16 +354,21 @@ def real_crossing(sys, blk, q, omega0, lam0=None, *, rounds: int = 12, newton: i
     are then moved to the vertex given by the reduced gradient along that curve (ω absorbs
     ``Im dλ``), as long as the crossing improves.
 
+    ``resolvent`` (a :class:`Resolvent` of ``sys``) is reused between calls when given.
+
     Returns
     -------
     (lam, omega, q) : the real eigenvalue ``λ = 1/ρ`` (0 when none found), its frequency
     (rad/s) and the direction.
     """
     st = parse_blk(blk)
-    a = np.asarray(sys.A, float)
-    b = np.asarray(sys.B, float) + 0j
-    c = np.asarray(sys.C, float) + 0j
-    d = np.asarray(sys.D, float)
+    if resolvent is None:
+        resolvent = Resolvent(
+            np.asarray(sys.A, float),
+            np.asarray(sys.B, float) + 0j,
+            np.asarray(sys.C, float) + 0j,
+            np.asarray(sys.D, float),
+        )
     # index of each real 1×1 block in the rows of q / columns of M
     rpos_r, rpos_c = [], []
     r0 = c0 = 0
@@ -342,8 +382,7 @@ def real_crossing(sys, blk, q, omega0, lam0=None, *, rounds: int = 12, newton: i
     rpos_c = np.array(rpos_c, int)
 
     def eig_near(w, qq, lam_ref):
-        m, dm = _dm_domega(a, b, c, w)
-        m = m + d
+        m, dm = resolvent(w)
         ev, vl, vr = _eig_lr(m @ qq)
         if lam_ref is None:
             score = np.abs(ev) - 10 * np.abs(ev.imag) - 10 * np.maximum(-ev.real, 0)
@@ -797,6 +836,12 @@ def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> No
         if len(dirs) >= ndirs:
             break
     mstack = info_stack(sys, om)
+    res = Resolvent(
+        np.asarray(sys.A, float),
+        np.asarray(sys.B, float) + 0j,
+        np.asarray(sys.C, float) + 0j,
+        np.asarray(sys.D, float),
+    )
     # a crossing at ω with a unit direction gives at most the μ upper bound there: only
     # intervals near frequencies whose upper bound exceeds 0.9 × the best lower bound can
     # improve it (widened by one grid point on each side)
@@ -806,7 +851,7 @@ def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> No
     for q, qr in dirs:
         for q2 in (q, qr):
             for lam0, w0 in _crossing_starts(mstack, om, q2, 2, keep):
-                lam, w, qq = real_crossing(sys, blk, q2, w0, lam0)
+                lam, w, qq = real_crossing(sys, blk, q2, w0, lam0, resolvent=res)
                 if lam <= 0:
                     continue
                 delta = qq / lam

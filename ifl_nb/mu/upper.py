@@ -287,8 +287,14 @@ class UpperResult:
 #: start after the normalisation)
 LAM_FLOOR = 1e-12
 
-#: smallest padded size for which the Newton optimiser is used (scalar structures)
-NEWTON_MIN_N = 30
+#: scalar structures of padded size above this are solved by Newton's method, smaller ones
+#: by L-BFGS-B.  Measured per frequency on the reference T11s (example grids, accuracy
+#: 1e-3): Newton 5-8x faster than L-BFGS-B with equal peaks (lifting body pitch 14 and
+#: lateral 21 blocks: peaks equal to 5 digits, no point worse by more than 5e-4; satellite
+#: 27: peak +1e-4, one point 33 % lower where L-BFGS-B stalled; Shuttle 48: peak 0.4 %
+#: lower); on random modal LFTs Newton was up to 1e-3 above L-BFGS-B at some points with 10
+#: blocks and 1 % with 3, where L-BFGS-B is kept
+NEWTON_MIN_N = 11
 
 #: a cold Newton start that took more Newton steps than this gets a second pass of the
 #: smoothing levels from its end point.  Measured: on the random 61-block benchmark cold
