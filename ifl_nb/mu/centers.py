@@ -156,6 +156,18 @@ class _Layout:
         v = np.where(self.inc_lam, lam * self.inc_vals, self.inc_vals)
         return sps.csr_matrix((v, (self.inc_rows, self.inc_cols)), shape=(self.nx, self.npair))
 
+    def incidence_parts(self) -> tuple[sps.csr_matrix, sps.csr_matrix, sps.csr_matrix]:
+        """``(C0, C1, Cuu)`` with ``incidence(λ) = C0 + λ C1`` and ``Cuu`` the columns of
+        ``incidence(1)`` on the D-only pairs, built once (the barrier's derivatives need
+        them at every Newton step)."""
+        if not hasattr(self, "_inc_parts"):
+            shape = (self.nx, self.npair)
+            rc = (self.inc_rows, self.inc_cols)
+            c0 = sps.csr_matrix((np.where(self.inc_lam, 0.0, self.inc_vals), rc), shape=shape)
+            c1 = sps.csr_matrix((np.where(self.inc_lam, self.inc_vals, 0.0), rc), shape=shape)
+            self._inc_parts = (c0, c1, self.incidence(1.0)[:, self.uu].tocsr())
+        return self._inc_parts
+
     def dg(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         n = self.n
         out = []
@@ -243,16 +255,20 @@ class _Barrier:
         linv = sla.solve_triangular(ls, np.eye(n), lower=True)
         z = np.hstack([linv, linv @ self.mh])  # n × 2n
         k = z.conj().T @ z  # Gram matrix, 2n × 2n
-        inc = lay.incidence(lam)
+        c0, c1, incu = lay.incidence_parts()
         pi, pj = lay.pair_i, lay.pair_j
+
+        # the incidence matrix at λ, C = C0 + λ C1 (applied as two products)
+        def inc(v):
+            return c0 @ v + lam * (c1 @ v)
+
         # tr(W_a) = Σ C_a[i, j] K[j, i];  tr(W_a W_b) = Σ C_a[i, j] K[j, k] C_b[k, l] K[l, i]
-        grad = -self.w * (inc @ k[pj, pi]).real
+        grad = -self.w * inc(k[pj, pi]).real
         xk = k[pj[:, None], pi[None, :]] * k[pj[None, :], pi[:, None]]
-        hess = self.w * (inc @ (inc @ xk.T).T).real
+        hess = self.w * inc(inc(xk.T).T).real
         # -log det D̃: the same with K = D̃⁻¹ on the UU pairs
         uu = lay.uu
         dinv = np.linalg.inv(d)
-        incu = lay.incidence(1.0)[:, uu]
         iu, ju = pi[uu], pj[uu]
         grad -= (incu @ dinv[ju, iu]).real
         xd = dinv[ju[:, None], iu[None, :]] * dinv[ju[None, :], iu[:, None]]
