@@ -343,6 +343,12 @@ def _eig_lr(a):
     return eig_triples(a)
 
 
+def _track(a, lam, x, y, steps: int = 2):
+    from .lower import track_eigenvalue
+
+    return track_eigenvalue(a, lam, x, y, steps=steps)
+
+
 def real_crossing(
     sys, blk, q, omega0, lam0=None, *, rounds: int = 12, newton: int = 30, resolvent=None
 ):
@@ -392,13 +398,28 @@ def real_crossing(
         return ev[k], vr[:, k], vl[:, k], m, dm
 
     def newton_w(w, qq, lam_ref):
-        lam = lam_ref
+        # the eigenvalue is followed from one ω to the next by inverse iteration (one LU of
+        # M q instead of its whole eigen-decomposition); a converged one is confirmed by
+        # the full decomposition, so the crossing returned is the same as without tracking
+        lam, x, y, tracked = lam_ref, None, None, False
         for _ in range(newton):
-            lam, x, y, m, dm = eig_near(w, qq, lam)
+            if x is None or not tracked:
+                lam, x, y, m, dm = eig_near(w, qq, lam)
+            else:
+                m, dm = resolvent(w)
+                lam, x, y = _track(m @ qq, lam, x, y, steps=2)
             s = np.vdot(y, x)
             dl = np.vdot(y, dm @ qq @ x) / s
             if abs(lam.imag) <= 1e-13 * abs(lam):
+                if tracked:
+                    lam, x, y, m, dm = eig_near(w, qq, lam)
+                    s = np.vdot(y, x)
+                    dl = np.vdot(y, dm @ qq @ x) / s
+                    if abs(lam.imag) > 1e-13 * abs(lam):
+                        tracked = False  # not confirmed: go on with full decompositions
+                        continue
                 return lam, w, x, y, m, dl
+            tracked = tracked or x is not None
             if dl.imag == 0:
                 break
             step = -lam.imag / dl.imag

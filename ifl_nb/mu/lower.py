@@ -156,7 +156,7 @@ def eig_triples(a):
     return w, vl, vr
 
 
-def _track(a, lam, x, y, steps=3):
+def track_eigenvalue(a, lam, x, y, steps=3):
     """Refine an eigen-triple of ``a`` near ``lam`` by inverse iteration."""
     n = a.shape[0]
     shift = lam * (1 + 1e-10) + 1e-14
@@ -200,7 +200,7 @@ def _real_search(lay: _Layout, m, q, lam, x, y, rounds=6, newton=12):
     q = q.copy()
     for _ in range(rounds):
         a = m @ q
-        lam, x, y = _track(a, lam, x, y)
+        lam, x, y = track_eigenvalue(a, lam, x, y)
         yt = m.conj().T @ y
         s = np.vdot(y, x)
         # derivatives of λ with respect to each real block value and the complex phase
@@ -219,7 +219,7 @@ def _real_search(lay: _Layout, m, q, lam, x, y, rounds=6, newton=12):
             ok = False
             for _it in range(newton):
                 a = m @ qq
-                lm, xx, yy = _track(a, lm, xx, yy, steps=2)
+                lm, xx, yy = track_eigenvalue(a, lm, xx, yy, steps=2)
                 if abs(lm.imag) <= 1e-12 * max(abs(lm), 1e-300):
                     ok = True
                     break
@@ -547,7 +547,7 @@ def vertex_search(lay: _Layout, m, q, ub, *, rounds: int = 3, ngrid: int = 200):
         k = int(np.argmin(np.abs(w - lam)))
         x0 = vr[:, k]
         y0 = np.linalg.solve(vr.conj().T, np.eye(len(w))[:, k])
-        _, x, y = _track(m @ qq, complex(lam), x0, y0, steps=3)
+        _, x, y = track_eigenvalue(m @ qq, complex(lam), x0, y0, steps=3)
         yt = m.conj().T @ y
         c = np.conj(yt[pos]) * x[pos] / np.vdot(y, x)
         cf = c[jj]
