@@ -502,13 +502,18 @@ def _missing_member(cur: _Cursor, count_ln: Line, n: int, i: int, expected: str)
     if ln is not None and not _is_group_start(ln):
         return cur.error(expected)
     ends = "the end of the dataset" if ln is None else f"line {ln.no} ({ln.text.strip()[:60]!r})"
-    return InpError(
+    return _count_line_error(
+        cur,
+        count_ln,
         f"{n} as this count line says, but the group ends after {i - 1}, at {ends} "
         f"(change the count to {i - 1} or add the missing ones: {expected})",
-        path=cur.path,
-        line=count_ln.no,
-        dataset=cur.title,
-        found=count_ln.text.strip(),
+    )
+
+
+def _count_line_error(cur: _Cursor, count_ln: Line, expected: str) -> InpError:
+    """An ``InpError`` pointing at a group's count line (its text as what was found)."""
+    return InpError(
+        expected, path=cur.path, line=count_ln.no, dataset=cur.title, found=count_ln.text.strip()
     )
 
 
@@ -1000,13 +1005,11 @@ def _groups(cur: _Cursor, ds: Any, vehicle: bool, line_of: dict) -> None:
             continue
         if kind is None and last is not None and (extra := _extra_member(last[0], ln)):
             kind0, count_ln, n0 = last
-            raise InpError(
+            raise _count_line_error(
+                cur,
+                count_ln,
                 f"{n0} {L.GROUP_WORDS[kind0]} as this count line says; line {ln.no} starts "
                 f"number {extra.group('n')} (change the count or remove the extra ones)",
-                path=cur.path,
-                line=count_ln.no,
-                dataset=cur.title,
-                found=count_ln.text.strip(),
             )
         if kind is None or kind not in allowed:
             groups = ", ".join(f"'Number of {L.GROUP_WORDS[k]}'" for k in allowed)
