@@ -107,7 +107,7 @@ def plot_mu(
             )
             note = f"peak {bk:.4g} at {where}"
             if getattr(obj, "axis_certified", False):
-                note += f"; certified μ ≤ {obj.mu_upper:.4g} for every ω"
+                note += f"\ncertified μ ≤ {obj.mu_upper:.4g} for every ω"
                 iv = np.asarray(obj.intervals, float)
                 lo = np.clip(iv[:, 0], w[0], w[-1]) if w.size else iv[:, 0]
                 hi = np.clip(iv[:, 1], w[0], w[-1]) if w.size else iv[:, 1]
@@ -121,13 +121,18 @@ def plot_mu(
                     label=f"{label} certified bound (each interval)",
                     gid=f"certified:{label}",
                 )
+            # a peak in the right part of the axis gets its note on its left, so that the
+            # text stays inside the axes
+            right = w.size > 1 and w[0] > 0 and np.log(wk / w[0]) > 0.5 * np.log(w[-1] / w[0])
             ax.annotate(
                 note,
                 (wk, bk),
-                xytext=(6, 6),
+                xytext=(-6, 6) if right else (6, 6),
                 textcoords="offset points",
+                ha="right" if right else "left",
                 fontsize=8,
                 color=line.get_color(),
+                gid=f"note:{label}",
             )
     ax.axhline(1.0, color="k", lw=1.0, ls=":", gid="mu=1", label="μ = 1")
     ax.set_xscale("log")
@@ -135,7 +140,7 @@ def plot_mu(
     ax.set_xlabel("Frequency (rad/s)")
     ax.set_ylabel("μ (structured singular value)")
     ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7, framealpha=0.7)
     if title:
         ax.set_title(title)
     return fig

@@ -42,6 +42,29 @@ def test_plot_mu_peak_marker_and_unity_line(tmp_path):
     _png_ok(fig, tmp_path, "mu.png")
 
 
+@pytest.mark.parametrize("peak_at", [0.02, 1.0, 80.0])
+def test_plot_mu_peak_note_stays_inside_the_axes(peak_at):
+    """The peak's note (value, frequency, certified bound) is drawn inside the axes, also
+    for a peak at the right edge of the grid (it used to run past it)."""
+
+    class R:
+        omega = np.logspace(-2, 2, 200)
+        bounds = np.column_stack(
+            [0.3 + 0.6 * np.exp(-((np.log10(omega / peak_at)) ** 2) / 0.02)] * 2
+        )
+        axis_certified = True
+        mu_upper = 0.91
+        intervals = np.array([[0.0, np.inf, 0.91]])
+
+    fig = plot_mu({"real Δ": R()})
+    fig.canvas.draw()
+    (note,) = _by_gid(fig, "note:real Δ")
+    assert "certified μ ≤ 0.91 for every ω" in note.get_text()
+    box = note.get_window_extent()
+    ax_box = fig.axes[0].get_window_extent()
+    assert ax_box.x0 - 1 <= box.x0 and box.x1 <= ax_box.x1 + 1, (box, ax_box)
+
+
 def test_plot_mu_from_result_object():
     class R:
         omega = np.array([1.0, 2.0, 3.0])
