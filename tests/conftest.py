@@ -29,11 +29,12 @@ def data_dir() -> Path:
 # ``-n auto --dist loadgroup`` (pyproject.toml): each test file runs on one worker, so its
 # module fixtures are built once; all notebook tests share one worker, so each notebook is
 # executed once (tests/nbrun.py caches the executed notebooks per process).  Each worker uses
-# one BLAS thread: the workers already fill the cores.
-if os.environ.get("PYTEST_XDIST_WORKER"):
-    from threadpoolctl import threadpool_limits
+# one BLAS thread: the workers already fill the cores.  A single process (``-n 0``) uses
+# one too: the μ problems are small, and on a loaded 2-core machine a second BLAS thread
+# made them 5-20× slower (measured on the branch-and-bound and method-of-centers tests).
+from threadpoolctl import threadpool_limits  # noqa: E402
 
-    threadpool_limits(1)
+threadpool_limits(1)
 
 
 def pytest_collection_modifyitems(config, items):

@@ -152,9 +152,47 @@ class _Layout:
         # D-only pairs (UU part) for the -log det D̃ barrier
         self.uu = (self.pair_i < n) & (self.pair_j < n)
 
-    def incidence(self, lam: float) -> sps.csr_matrix:
+    def _incidence_coo(self, lam: float) -> sps.csr_matrix:
         v = np.where(self.inc_lam, lam * self.inc_vals, self.inc_vals)
         return sps.csr_matrix((v, (self.inc_rows, self.inc_cols)), shape=(self.nx, self.npair))
+
+    def incidence(self, lam: float) -> sps.csr_matrix:
+        """The incidence matrix at level λ (cached: the Newton steps of a centring share λ).
+
+        The CSR structure does not depend on λ: it is built once and only its data are
+        refilled (the same arrays, hence the same products, as building it afresh).
+        """
+        cache = self.__dict__.setdefault("_inc_cache", {})
+        hit = cache.get("lam")
+        if hit is not None and hit[0] == lam:
+            return hit[1]
+        if "perm" not in cache:
+            key = self.inc_rows * max(self.npair, 1) + self.inc_cols
+            if len(np.unique(key)) == len(key):  # no duplicate entries: a pure permutation
+                tmpl = sps.csr_matrix(
+                    (np.arange(1, len(key) + 1, dtype=float), (self.inc_rows, self.inc_cols)),
+                    shape=(self.nx, self.npair),
+                )
+                cache["perm"] = (tmpl.data.astype(int) - 1, tmpl.indices, tmpl.indptr)
+            else:
+                cache["perm"] = None
+        if cache["perm"] is None:
+            out = self._incidence_coo(lam)
+        else:
+            perm, indices, indptr = cache["perm"]
+            v = np.where(self.inc_lam, lam * self.inc_vals, self.inc_vals)
+            out = sps.csr_matrix(
+                (v[perm], indices.copy(), indptr.copy()), shape=(self.nx, self.npair)
+            )
+        cache["lam"] = (lam, out)
+        return out
+
+    def incidence_uu(self) -> sps.csr_matrix:
+        """``incidence(1.0)[:, uu]`` (the D-only pairs of the -log det D̃ barrier), cached."""
+        cache = self.__dict__.setdefault("_inc_cache", {})
+        if "uu" not in cache:
+            cache["uu"] = self._incidence_coo(1.0)[:, self.uu]
+        return cache["uu"]
 
     def dg(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         n = self.n
@@ -252,7 +290,7 @@ class _Barrier:
         # -log det D̃: the same with K = D̃⁻¹ on the UU pairs
         uu = lay.uu
         dinv = np.linalg.inv(d)
-        incu = lay.incidence(1.0)[:, uu]
+        incu = lay.incidence_uu()
         iu, ju = pi[uu], pj[uu]
         grad -= (incu @ dinv[ju, iu]).real
         xd = dinv[ju[:, None], iu[None, :]] * dinv[ju[None, :], iu[:, None]]
