@@ -97,15 +97,32 @@ def m_gap(plant):
     return freqresp((plant.A, plant.B, plant.C, plant.D), [0.09302], method="direct")[0]
 
 
-def test_exact_reference_is_a_zero_and_below_dg(m_gap):
-    mu = exact_real_mu(m_gap)
+@pytest.fixture(scope="module")
+def mu_gap(m_gap):
+    """Exact real μ at that frequency (shared by the tests that compare with it)."""
+    return exact_real_mu(m_gap)
+
+
+# 20 frequencies over the plant's modes: the D,G gap (peak at 0.093 rad/s, found by the peak
+# refinement) is as large as on a 60-point grid (the same bounds to 1e-4)
+OMEGA = np.logspace(-1.3, 2.3, 20)
+
+
+@pytest.fixture(scope="module")
+def plain(plant):
+    """robust_stability without branch and bound (shared by the tests below)."""
+    return robust_stability(plant, BLK, omega=OMEGA)
+
+
+def test_exact_reference_is_a_zero_and_below_dg(m_gap, mu_gap):
+    mu = mu_gap
     bnd, _ = mussv(m_gap, BLK)
     assert bnd[1] <= mu * (1 + 1e-6)  # our lower bound is a lower bound of the truth
     assert bnd[0] > 2.0 * mu  # the precondition of the next tests: D,G far above real μ
 
 
-def test_proof_just_above_exact_mu(m_gap):
-    mu = exact_real_mu(m_gap)
+def test_proof_just_above_exact_mu(m_gap, mu_gap):
+    mu = mu_gap
     beta = 1.02 * mu
     res = prove_mu_below(m_gap, BLK, beta, max_nodes=5000)
     assert res.proven and res.reason == "proven"
@@ -121,8 +138,8 @@ def test_proof_just_above_exact_mu(m_gap):
     np.testing.assert_allclose(hi, 1 / beta, rtol=1e-12)
 
 
-def test_no_proof_below_exact_mu(m_gap):
-    mu = exact_real_mu(m_gap)
+def test_no_proof_below_exact_mu(m_gap, mu_gap):
+    mu = mu_gap
     beta = 0.98 * mu
     res = prove_mu_below(m_gap, BLK, beta, max_nodes=400)
     assert not res.proven
@@ -133,8 +150,9 @@ def test_no_proof_below_exact_mu(m_gap):
     assert 1 / np.abs(delta).max() <= mu * (1 + 1e-6)  # and it is no better than the truth
     sv = np.linalg.svd(np.eye(N) - m_gap @ np.diag(delta), compute_uv=False)
     assert sv[-1] <= 1e-8 * sv[0]
-    # without the search the budget runs out
-    res = prove_mu_below(m_gap, BLK, beta, max_nodes=400, search_every=0)
+    # without the search the budget runs out (the search above found Δ in its first box:
+    # 100 boxes without it are already 100 times that)
+    res = prove_mu_below(m_gap, BLK, beta, max_nodes=100, search_every=0)
     assert not res.proven and res.reason == "budget"
 
 
@@ -158,9 +176,8 @@ def test_prove_rejects_wrong_shape():
         prove_mu_below(np.eye(3), BLK, 1.0)
 
 
-def test_robust_stability_gap_closed(plant):
-    om = np.logspace(-1.3, 2.3, 60)
-    plain = robust_stability(plant, BLK, omega=om)
+def test_robust_stability_gap_closed(plant, plain):
+    om = OMEGA
     assert plain.branch is None
     assert plain.mu_upper > 1.3 * plain.mu_lower  # D,G alone: a large gap here
     rs = robust_stability(plant, BLK, omega=om, bnb_gap=0.02)
@@ -176,13 +193,11 @@ def test_robust_stability_gap_closed(plant):
         robust_stability(plant, BLK, omega=om, bnb_gap=1.5)
 
 
-def test_branch_raises_a_weak_lower_bound(plant):
+def test_branch_raises_a_weak_lower_bound(plant, plain):
     """Given half the lower bound, the box search finds a destabilising Δ and raises it."""
     from ifl_nb.mu import closed_loop_poles
     from ifl_nb.mu.analysis import _branch_peak
 
-    om = np.logspace(-1.3, 2.3, 60)
-    plain = robust_stability(plant, BLK, omega=om)
     st = parse_blk(BLK)
     a, b, c, d = (np.asarray(x, float) for x in (plant.A, plant.B, plant.C, plant.D))
     m0 = d - c @ np.linalg.solve(a, b)
