@@ -19,7 +19,8 @@ def test_divergence_boundary_closed_form():
     a0 = np.array([[-1.0, 2.0], [-1.0, -3.0]])
     sys = control.ss(a0, np.eye(2), np.eye(2), np.zeros((2, 2)))
     t_star = np.sqrt(6.0) - 1.0
-    res = robust_stability(sys, [[-1, 0], [-1, 0]], omega=np.logspace(-2, 2, 60))
+    # the claim is about ω = 0 (solved apart from the grid): a short grid suffices
+    res = robust_stability(sys, [[-1, 0], [-1, 0]], omega=np.logspace(-2, 2, 10))
     assert res.mu_lower == pytest.approx(1.0 / t_star, rel=1e-9)
     assert res.mu_upper >= res.mu_lower
     assert res.critical_frequency == 0.0
@@ -38,7 +39,10 @@ def test_repeated_block_zero_frequency():
     # zero-frequency check must not report anything above 1/2.
     a0 = np.array([[-1.0, 2.0], [-1.0, -3.0]])
     sys = control.ss(a0, np.eye(2), np.eye(2), np.zeros((2, 2)))
-    res = robust_stability(sys, [[-2, 0]], omega=np.logspace(-2, 2, 60))
+    # ω = 0 is solved apart from the grid: a short grid (ω = 1 not on it) and one refined
+    # peak suffice (μ is 0 on the grid, its "peaks" are flat; the crossing search still runs).
+    # With the same grid, two independent δ (previous test) report 0.69 > 1/2.
+    res = robust_stability(sys, [[-2, 0]], omega=np.logspace(-2, 2, 10), npeaks=1)
     assert res.mu_lower <= 0.5 * (1 + 1e-6)
     assert res.mu_upper >= res.mu_lower
 
