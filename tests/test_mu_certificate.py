@@ -75,11 +75,21 @@ def sharp():
     return sys
 
 
+_CERTIFIED: dict = {}
+
+
+def certified(sys, real: bool):
+    """robust_stability(..., certify=True) on GRID, solved once per structure and module."""
+    if real not in _CERTIFIED:
+        blk = [[-1, 0]] * 3 if real else [[1, 0]] * 3
+        _CERTIFIED[real] = (blk, robust_stability(sys, blk, GRID, certify=True))
+    return _CERTIFIED[real]
+
+
 @pytest.fixture(scope="module", params=["real", "complex"])
 def case(request, sharp):
     real = request.param == "real"
-    blk = [[-1, 0]] * 3 if real else [[1, 0]] * 3
-    res = robust_stability(sharp, blk, GRID, certify=True)
+    blk, res = certified(sharp, real)
     return real, blk, res
 
 
@@ -144,7 +154,7 @@ def test_a_wrong_claim_is_caught_by_the_check():
     """The interior check of the tests can fail: a tile's scaling with β lowered below the
     true peak is violated somewhere on the axis."""
     sys, _, _ = rank_one()
-    res = robust_stability(sys, [[1, 0]] * 3, GRID, certify=True)
+    _, res = certified(sys, False)  # the complex case of the tests above (the same system)
     w = 3.3 * (1 + np.linspace(-3e-3, 3e-3, 2001))
     k = int(np.argmax(res.intervals[:, 2]))
     _, dl, dr, g = res.interval_scalings[k]

@@ -77,9 +77,13 @@ def grid_margin(n_edge=13, smax=4.99, nscale=250):
     d = d[np.max(np.abs(d), axis=1) == 1]
     first = np.full(len(d), np.inf)
     for s in np.linspace(smax / nscale, smax, nscale):
-        unstable = _max_real(1 + VAR * s * d) >= 0
-        new = unstable & ~np.isfinite(first)
-        first[new] = s
+        # only the directions not yet destabilised (the eigenvalues of each matrix do not
+        # depend on the others in the stack: the same ``first`` as scanning all of them)
+        todo = np.nonzero(~np.isfinite(first))[0]
+        if not todo.size:
+            break
+        unstable = _max_real(1 + VAR * s * d[todo]) >= 0
+        first[todo[unstable]] = s
     i = int(np.argmin(first))
     lo, hi = first[i] - smax / nscale, first[i]
     for _ in range(50):
@@ -141,7 +145,8 @@ def test_nominal_and_robust_performance():
     assert npf.hinf_norm >= sweep * (1 - 1e-9)
     assert npf.hinf_norm == pytest.approx(sweep, rel=1e-3)
     # robust performance: blocks 2,3 real, channel 1 the performance channel; μ_RP ≥ both
-    grid = np.logspace(-2, 1.5, 100)
+    # the bounds compared are peaks, refined off the grid (25 points: the same peaks as 100)
+    grid = np.logspace(-2, 1.5, 25)
     rp = robust_performance(sys, [[-1, 0]] * 2, ([0], [0]), omega=grid)
     t11_23 = control.ss(t11.A, t11.B[:, 1:], t11.C[1:], t11.D[1:, 1:])
     rs2 = robust_stability(t11_23, [[-1, 0]] * 2, omega=grid)
@@ -154,15 +159,16 @@ def test_grid_accuracy_only_loosens_the_grid_not_the_peak(rs):
     """robust_stability searches at grid_accuracy=1e-3 and evaluates the peaks at full
     accuracy: the peak must match a run at full accuracy everywhere, and the coarse grid
     values are certified bounds no tighter than the full-accuracy ones."""
-    from ifl_nb.mu import mussv
-
     t11 = lft_t11()
     w = np.logspace(-2, 1.5, 120)
     exact = robust_stability(t11, [[-1, 0]] * 3, omega=w, grid_accuracy=None)
     assert rs.mu_upper == pytest.approx(exact.mu_upper, rel=1e-6)
     assert rs.mu_lower == pytest.approx(exact.mu_lower, rel=1e-6)
     assert rs.mu_upper == pytest.approx(float(np.max(rs.bounds[:, 0])), rel=1e-12)
-    fine, _ = mussv(t11, [[-1, 0]] * 3, omega=w)
+    # the full-accuracy grid values: the full-accuracy run's own grid solve is
+    # mussv(t11, blk, omega=w) at the default options (not modified afterwards for scalar
+    # blocks), so it is not solved a second time
+    fine = exact.info.bounds
     coarse = rs.info.bounds[:, 0]
     assert np.all(coarse >= fine[:, 0] * (1 - 1e-9))
     assert np.all(coarse <= fine[:, 0] * (1 + 1e-2))
