@@ -77,13 +77,9 @@ def grid_margin(n_edge=13, smax=4.99, nscale=250):
     d = d[np.max(np.abs(d), axis=1) == 1]
     first = np.full(len(d), np.inf)
     for s in np.linspace(smax / nscale, smax, nscale):
-        # only the directions not yet destabilised (the eigenvalues of each matrix do not
-        # depend on the others in the stack: the same ``first`` as scanning all of them)
-        todo = np.nonzero(~np.isfinite(first))[0]
-        if not todo.size:
-            break
-        unstable = _max_real(1 + VAR * s * d[todo]) >= 0
-        first[todo[unstable]] = s
+        unstable = _max_real(1 + VAR * s * d) >= 0
+        new = unstable & ~np.isfinite(first)
+        first[new] = s
     i = int(np.argmin(first))
     lo, hi = first[i] - smax / nscale, first[i]
     for _ in range(50):
