@@ -285,7 +285,9 @@ class _Barrier:
         pi, pj = lay.pair_i, lay.pair_j
         # tr(W_a) = Σ C_a[i, j] K[j, i];  tr(W_a W_b) = Σ C_a[i, j] K[j, k] C_b[k, l] K[l, i]
         grad = -self.w * (inc @ k[pj, pi]).real
-        xk = k[pj[:, None], pi[None, :]] * k[pj[None, :], pi[:, None]]
+        # X[a, b] = K[j_a, i_b] K[j_b, i_a]: one gather Q = K[j, i], then X = Q ∘ Qᵀ
+        q = k[pj[:, None], pi[None, :]]
+        xk = q * q.T
         hess = self.w * (inc @ (inc @ xk.T).T).real
         # -log det D̃: the same with K = D̃⁻¹ on the UU pairs
         uu = lay.uu
@@ -293,7 +295,8 @@ class _Barrier:
         incu = lay.incidence_uu()
         iu, ju = pi[uu], pj[uu]
         grad -= (incu @ dinv[ju, iu]).real
-        xd = dinv[ju[:, None], iu[None, :]] * dinv[ju[None, :], iu[:, None]]
+        qd = dinv[ju[:, None], iu[None, :]]
+        xd = qd * qd.T
         hess += (incu @ (incu @ xd.T).T).real
         # -log(ρ² - ‖x_G‖²)
         xg = x[lay.nd :]
