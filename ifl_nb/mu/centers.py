@@ -285,10 +285,11 @@ class _Barrier:
         pi, pj = lay.pair_i, lay.pair_j
         # tr(W_a) = Σ C_a[i, j] K[j, i];  tr(W_a W_b) = Σ C_a[i, j] K[j, k] C_b[k, l] K[l, i]
         grad = -self.w * (inc @ k[pj, pi]).real
-        # X[a, b] = K[j_a, i_b] K[j_b, i_a]: one gather Q = K[j, i], then X = Q ∘ Qᵀ
+        # X[a, b] = K[j_a, i_b] K[j_b, i_a]: one gather Q = K[j, i]; Xᵀ = Qᵀ ∘ Q is formed
+        # directly (the same products, contiguous: no copy of Xᵀ in the sparse product)
         q = k[pj[:, None], pi[None, :]]
-        xk = q * q.T
-        hess = self.w * (inc @ (inc @ xk.T).T).real
+        xkt = q.T * q
+        hess = self.w * (inc @ (inc @ xkt).T).real
         # -log det D̃: the same with K = D̃⁻¹ on the UU pairs
         uu = lay.uu
         dinv = np.linalg.inv(d)
@@ -296,8 +297,8 @@ class _Barrier:
         iu, ju = pi[uu], pj[uu]
         grad -= (incu @ dinv[ju, iu]).real
         qd = dinv[ju[:, None], iu[None, :]]
-        xd = qd * qd.T
-        hess += (incu @ (incu @ xd.T).T).real
+        xdt = qd.T * qd
+        hess += (incu @ (incu @ xdt).T).real
         # -log(ρ² - ‖x_G‖²)
         xg = x[lay.nd :]
         r = self.rho2 - xg @ xg
