@@ -32,6 +32,10 @@ def data_dir() -> Path:
 # one BLAS thread: the workers already fill the cores.  A single process (``-n 0``) uses
 # one too: the μ problems are small, and on a loaded 2-core machine a second BLAS thread
 # made them 5-20× slower (measured on the branch-and-bound and method-of-centers tests).
+# The BLAS libraries must be loaded first: threadpoolctl limits only loaded libraries (numpy
+# and scipy each bring their own OpenBLAS), and nothing had loaded them at this point.
+import numpy  # noqa: E402, F401
+import scipy.linalg  # noqa: E402, F401
 from threadpoolctl import threadpool_limits  # noqa: E402
 
 threadpool_limits(1)
