@@ -4,6 +4,9 @@ import sys
 # Non-interactive backend for the test process only (never set globally: notebooks
 # must keep their inline plots).
 os.environ.setdefault("MPLBACKEND", "Agg")
+# One BLAS thread in every OpenBLAS this process loads later (slycot bundles its own copy,
+# loaded by the test modules: threadpoolctl below cannot reach it); see "parallel runs".
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
