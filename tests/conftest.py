@@ -4,6 +4,9 @@ import sys
 # Non-interactive backend for the test process only (never set globally: notebooks
 # must keep their inline plots).
 os.environ.setdefault("MPLBACKEND", "Agg")
+# One BLAS thread in every OpenBLAS this process loads later (slycot bundles its own copy,
+# loaded by the test modules: threadpoolctl below cannot reach it); see "parallel runs".
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -29,11 +32,16 @@ def data_dir() -> Path:
 # ``-n auto --dist loadgroup`` (pyproject.toml): each test file runs on one worker, so its
 # module fixtures are built once; all notebook tests share one worker, so each notebook is
 # executed once (tests/nbrun.py caches the executed notebooks per process).  Each worker uses
-# one BLAS thread: the workers already fill the cores.
-if os.environ.get("PYTEST_XDIST_WORKER"):
-    from threadpoolctl import threadpool_limits
+# one BLAS thread: the workers already fill the cores.  A single process (``-n 0``) uses
+# one too: the μ problems are small, and on a loaded 2-core machine a second BLAS thread
+# made them 5-20× slower (measured on the branch-and-bound and method-of-centers tests).
+# The BLAS libraries must be loaded first: threadpoolctl limits only loaded libraries (numpy
+# and scipy each bring their own OpenBLAS), and nothing had loaded them at this point.
+import numpy  # noqa: E402, F401
+import scipy.linalg  # noqa: E402, F401
+from threadpoolctl import threadpool_limits  # noqa: E402
 
-    threadpool_limits(1)
+threadpool_limits(1)
 
 
 def pytest_collection_modifyitems(config, items):

@@ -141,7 +141,8 @@ def test_nominal_and_robust_performance():
     assert npf.hinf_norm >= sweep * (1 - 1e-9)
     assert npf.hinf_norm == pytest.approx(sweep, rel=1e-3)
     # robust performance: blocks 2,3 real, channel 1 the performance channel; μ_RP ≥ both
-    grid = np.logspace(-2, 1.5, 100)
+    # the bounds compared are peaks, refined off the grid (25 points: the same peaks as 100)
+    grid = np.logspace(-2, 1.5, 25)
     rp = robust_performance(sys, [[-1, 0]] * 2, ([0], [0]), omega=grid)
     t11_23 = control.ss(t11.A, t11.B[:, 1:], t11.C[1:], t11.D[1:, 1:])
     rs2 = robust_stability(t11_23, [[-1, 0]] * 2, omega=grid)
@@ -154,15 +155,16 @@ def test_grid_accuracy_only_loosens_the_grid_not_the_peak(rs):
     """robust_stability searches at grid_accuracy=1e-3 and evaluates the peaks at full
     accuracy: the peak must match a run at full accuracy everywhere, and the coarse grid
     values are certified bounds no tighter than the full-accuracy ones."""
-    from ifl_nb.mu import mussv
-
     t11 = lft_t11()
     w = np.logspace(-2, 1.5, 120)
     exact = robust_stability(t11, [[-1, 0]] * 3, omega=w, grid_accuracy=None)
     assert rs.mu_upper == pytest.approx(exact.mu_upper, rel=1e-6)
     assert rs.mu_lower == pytest.approx(exact.mu_lower, rel=1e-6)
     assert rs.mu_upper == pytest.approx(float(np.max(rs.bounds[:, 0])), rel=1e-12)
-    fine, _ = mussv(t11, [[-1, 0]] * 3, omega=w)
+    # the full-accuracy grid values: the full-accuracy run's own grid solve is
+    # mussv(t11, blk, omega=w) at the default options (not modified afterwards for scalar
+    # blocks), so it is not solved a second time
+    fine = exact.info.bounds
     coarse = rs.info.bounds[:, 0]
     assert np.all(coarse >= fine[:, 0] * (1 - 1e-9))
     assert np.all(coarse <= fine[:, 0] * (1 + 1e-2))

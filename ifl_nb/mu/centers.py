@@ -152,21 +152,47 @@ class _Layout:
         # D-only pairs (UU part) for the -log det D̃ barrier
         self.uu = (self.pair_i < n) & (self.pair_j < n)
 
-    def incidence(self, lam: float) -> sps.csr_matrix:
+    def _incidence_coo(self, lam: float) -> sps.csr_matrix:
         v = np.where(self.inc_lam, lam * self.inc_vals, self.inc_vals)
         return sps.csr_matrix((v, (self.inc_rows, self.inc_cols)), shape=(self.nx, self.npair))
 
-    def incidence_parts(self) -> tuple[sps.csr_matrix, sps.csr_matrix, sps.csr_matrix]:
-        """``(C0, C1, Cuu)`` with ``incidence(λ) = C0 + λ C1`` and ``Cuu`` the columns of
-        ``incidence(1)`` on the D-only pairs, built once (the barrier's derivatives need
-        them at every Newton step)."""
-        if not hasattr(self, "_inc_parts"):
-            shape = (self.nx, self.npair)
-            rc = (self.inc_rows, self.inc_cols)
-            c0 = sps.csr_matrix((np.where(self.inc_lam, 0.0, self.inc_vals), rc), shape=shape)
-            c1 = sps.csr_matrix((np.where(self.inc_lam, self.inc_vals, 0.0), rc), shape=shape)
-            self._inc_parts = (c0, c1, self.incidence(1.0)[:, self.uu].tocsr())
-        return self._inc_parts
+    def incidence(self, lam: float) -> sps.csr_matrix:
+        """The incidence matrix at level λ (cached: the Newton steps of a centring share λ).
+
+        The CSR structure does not depend on λ: it is built once and only its data are
+        refilled (the same arrays, hence the same products, as building it afresh).
+        """
+        cache = self.__dict__.setdefault("_inc_cache", {})
+        hit = cache.get("lam")
+        if hit is not None and hit[0] == lam:
+            return hit[1]
+        if "perm" not in cache:
+            key = self.inc_rows * max(self.npair, 1) + self.inc_cols
+            if len(np.unique(key)) == len(key):  # no duplicate entries: a pure permutation
+                tmpl = sps.csr_matrix(
+                    (np.arange(1, len(key) + 1, dtype=float), (self.inc_rows, self.inc_cols)),
+                    shape=(self.nx, self.npair),
+                )
+                cache["perm"] = (tmpl.data.astype(int) - 1, tmpl.indices, tmpl.indptr)
+            else:
+                cache["perm"] = None
+        if cache["perm"] is None:
+            out = self._incidence_coo(lam)
+        else:
+            perm, indices, indptr = cache["perm"]
+            v = np.where(self.inc_lam, lam * self.inc_vals, self.inc_vals)
+            out = sps.csr_matrix(
+                (v[perm], indices.copy(), indptr.copy()), shape=(self.nx, self.npair)
+            )
+        cache["lam"] = (lam, out)
+        return out
+
+    def incidence_uu(self) -> sps.csr_matrix:
+        """``incidence(1.0)[:, uu]`` (the D-only pairs of the -log det D̃ barrier), cached."""
+        cache = self.__dict__.setdefault("_inc_cache", {})
+        if "uu" not in cache:
+            cache["uu"] = self._incidence_coo(1.0)[:, self.uu]
+        return cache["uu"]
 
     def dg(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         n = self.n
@@ -255,24 +281,24 @@ class _Barrier:
         linv = sla.solve_triangular(ls, np.eye(n), lower=True)
         z = np.hstack([linv, linv @ self.mh])  # n × 2n
         k = z.conj().T @ z  # Gram matrix, 2n × 2n
-        c0, c1, incu = lay.incidence_parts()
+        inc = lay.incidence(lam)
         pi, pj = lay.pair_i, lay.pair_j
-
-        # the incidence matrix at λ, C = C0 + λ C1 (applied as two products)
-        def inc(v):
-            return c0 @ v + lam * (c1 @ v)
-
         # tr(W_a) = Σ C_a[i, j] K[j, i];  tr(W_a W_b) = Σ C_a[i, j] K[j, k] C_b[k, l] K[l, i]
-        grad = -self.w * inc(k[pj, pi]).real
-        xk = k[pj[:, None], pi[None, :]] * k[pj[None, :], pi[:, None]]
-        hess = self.w * inc(inc(xk.T).T).real
+        grad = -self.w * (inc @ k[pj, pi]).real
+        # X[a, b] = K[j_a, i_b] K[j_b, i_a]: one gather Q = K[j, i]; Xᵀ = Qᵀ ∘ Q is formed
+        # directly (the same products, contiguous: no copy of Xᵀ in the sparse product)
+        q = k[pj[:, None], pi[None, :]]
+        xkt = q.T * q
+        hess = self.w * (inc @ (inc @ xkt).T).real
         # -log det D̃: the same with K = D̃⁻¹ on the UU pairs
         uu = lay.uu
         dinv = np.linalg.inv(d)
+        incu = lay.incidence_uu()
         iu, ju = pi[uu], pj[uu]
         grad -= (incu @ dinv[ju, iu]).real
-        xd = dinv[ju[:, None], iu[None, :]] * dinv[ju[None, :], iu[:, None]]
-        hess += (incu @ (incu @ xd.T).T).real
+        qd = dinv[ju[:, None], iu[None, :]]
+        xdt = qd.T * qd
+        hess += (incu @ (incu @ xdt).T).real
         # -log(ρ² - ‖x_G‖²)
         xg = x[lay.nd :]
         r = self.rho2 - xg @ xg
