@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import re
 import shlex
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -78,7 +79,9 @@ def test_install_and_test_lines_are_what_ci_runs():
 @pytest.mark.parametrize("line", [ln for ln in SHELL if ln not in CI_LINES])
 def test_shell_line_runs_as_written(line):
     assert not line.startswith(("python -m pytest", "pip ", "python -m pip"))
-    out = subprocess.run(
-        shlex.split(line), cwd=ROOT, env=_env(), capture_output=True, text=True, timeout=900
-    )
+    args = shlex.split(line)
+    if "--results" in args:  # a sweep: start from no results (an earlier run's would be
+        # resumed, or refused when the sweep definition changed since)
+        shutil.rmtree(ROOT / args[args.index("--results") + 1], ignore_errors=True)
+    out = subprocess.run(args, cwd=ROOT, env=_env(), capture_output=True, text=True, timeout=900)
     assert out.returncode == 0, (out.stdout[-2000:], out.stderr[-2000:])

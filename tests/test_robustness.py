@@ -122,4 +122,4 @@ def test_the_peak_label_is_the_printed_peak_omega_zero_included(lb_small):
     if r.axis_certified:  # the certified whole-axis bound is stated beside it
         assert any(f"certified μ ≤ {r.mu_upper:.4g} for every ω" in t for t in texts), texts
     if r.peak_frequency == 0:  # the lifting body's peak sits at omega = 0
-        assert any(t.split(";")[0].endswith("at ω = 0") for t in texts), texts
+        assert any(t.splitlines()[0].endswith("at ω = 0") for t in texts), texts
