@@ -7,6 +7,7 @@ installs it with apt-get when missing).
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import secrets
@@ -74,6 +75,28 @@ def _wait_port(port: int, proc: subprocess.Popen, timeout: float = 90.0) -> None
     raise TimeoutError(f"voila did not listen on port {port} within {timeout} s")
 
 
+@contextlib.contextmanager
+def _voila(folder: Path, port: int, token: str):
+    """Voilà serving ``folder/dialog.ipynb`` on 127.0.0.1:``port`` (log in
+    ``folder/voila.log``), stopped on exit."""
+    with open(folder / "voila.log", "w") as log:
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "voila", "dialog.ipynb", "--no-browser", f"--port={port}",
+             "--Voila.ip=127.0.0.1", f"--token={token}"],
+            cwd=folder, stdout=log, stderr=subprocess.STDOUT,
+            env={**os.environ, "MPLBACKEND": "Agg"},
+        )  # fmt: skip
+        try:
+            _wait_port(port, proc)
+            yield proc
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+
+
 def _notebook(path: Path, inp: Path, inp2: Path) -> None:
     """Two dialogs on the file (a new set, and the file's own set) and a "ping" button whose
     handler runs kernel code on demand (Voilà runs no new cells: a handler answered while a
@@ -135,25 +158,7 @@ def test_type_save_and_run_in_chromium(tmp_path):
     shutil.copyfile(DATA_FILE, inp2)
     _notebook(tmp_path / "dialog.ipynb", inp, inp2)
     port, token = _free_port(), secrets.token_hex(16)
-    log = open(tmp_path / "voila.log", "w")  # noqa: SIM115
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "voila",
-            "dialog.ipynb",
-            "--no-browser",
-            f"--port={port}",
-            "--Voila.ip=127.0.0.1",
-            f"--token={token}",
-        ],  # fmt: skip
-        cwd=tmp_path,
-        stdout=log,
-        stderr=subprocess.STDOUT,
-        env={**os.environ, "MPLBACKEND": "Agg"},
-    )
-    try:
-        _wait_port(port, proc)
+    with _voila(tmp_path, port, token):
         with sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
             try:
@@ -284,13 +289,6 @@ def test_type_save_and_run_in_chromium(tmp_path):
                 )
             finally:
                 browser.close()
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-        log.close()
 
 
 CMG_FILE = ROOT / "data" / "FlexSc_4CMG.Inp"
@@ -331,15 +329,7 @@ def test_cmg_file_opens_with_whole_labels_and_a_fixed_flex_header(tmp_path):
     nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3"}
     nbformat.write(nb, tmp_path / "dialog.ipynb")
     port, token = _free_port(), secrets.token_hex(16)
-    log = open(tmp_path / "voila.log", "w")  # noqa: SIM115
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "voila", "dialog.ipynb", "--no-browser", f"--port={port}",
-         "--Voila.ip=127.0.0.1", f"--token={token}"],
-        cwd=tmp_path, stdout=log, stderr=subprocess.STDOUT,
-        env={**os.environ, "MPLBACKEND": "Agg"},
-    )  # fmt: skip
-    try:
-        _wait_port(port, proc)
+    with _voila(tmp_path, port, token):
         with sync_playwright() as pw:
             browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
             try:
@@ -373,10 +363,3 @@ def test_cmg_file_opens_with_whole_labels_and_a_fixed_flex_header(tmp_path):
                 assert page.evaluate(CLIPPED_JS) == []
             finally:
                 browser.close()
-    finally:
-        proc.terminate()
-        try:
-            proc.wait(timeout=20)
-        except subprocess.TimeoutExpired:
-            proc.kill()
-        log.close()

@@ -110,15 +110,22 @@ def _cases(n: int) -> list[sw.Case]:
     return sw.list_cases(SAT, [{"mass.ixx": 1000.0 + k} for k in range(n)])
 
 
-def test_resume_skips_the_finished_cases(tmp_path):
-    cases, res = _cases(6), tmp_path / "r.parquet"
-    ran: list[str] = []
+def _interrupted_after(k: int, ran: list[str]):
+    """A runner that runs ``k`` cases (their keys appended to ``ran``), then interrupts."""
 
-    def interrupted(case, options):
-        if len(ran) == 3:
+    def runner(case, options):
+        if len(ran) == k:
             raise Interrupt
         ran.append(case.key)
         return cheap_runner(case, options)
+
+    return runner
+
+
+def test_resume_skips_the_finished_cases(tmp_path):
+    cases, res = _cases(6), tmp_path / "r.parquet"
+    ran: list[str] = []
+    interrupted = _interrupted_after(3, ran)
 
     with pytest.raises(Interrupt):
         sw.run_sweep(cases, res, runner=interrupted)
@@ -187,12 +194,7 @@ def test_one_part_per_case_and_finished_parts_are_never_rewritten(tmp_path):
     pd = pytest.importorskip("pandas")
     cases, res = _cases(5), tmp_path / "r.parquet"
     ran: list[str] = []
-
-    def interrupted(case, options):
-        if len(ran) == 2:
-            raise Interrupt
-        ran.append(case.key)
-        return cheap_runner(case, options)
+    interrupted = _interrupted_after(2, ran)
 
     with pytest.raises(Interrupt):
         sw.run_sweep(cases, res, runner=interrupted, progress=False)
@@ -306,12 +308,7 @@ def _counts(text: str, total: int) -> list[int]:
 def test_the_progress_bar_counts_cases_and_resumed_ones(tmp_path, capsys):
     cases, res = _cases(5), tmp_path / "r.parquet"
     ran: list[str] = []
-
-    def interrupted(case, options):
-        if len(ran) == 2:
-            raise Interrupt
-        ran.append(case.key)
-        return cheap_runner(case, options)
+    interrupted = _interrupted_after(2, ran)
 
     with pytest.raises(Interrupt):
         sw.run_sweep(cases, res, runner=interrupted)
