@@ -349,6 +349,11 @@ def _track(a, lam, x, y, steps: int = 2):
     return track_eigenvalue(a, lam, x, y, steps=steps)
 
 
+#: :func:`real_crossing` stops following a crossing below this fraction of its start
+#: frequency (ω → 0 is covered by the zero-frequency search of :func:`robust_stability`)
+CROSSING_FLOOR = 1e-3
+
+
 def real_crossing(
     sys, blk, q, omega0, lam0=None, *, rounds: int = 12, newton: int = 30, resolvent=None
 ):
@@ -425,10 +430,14 @@ def real_crossing(
             step = -lam.imag / dl.imag
             step = np.clip(step, -0.3 * w, 0.3 * w)
             w = w + step
-            if w <= 0:
+            if w <= omega_floor:
                 break
         return None
 
+    # a crossing that walks below this fraction of its start frequency is left to the ω = 0
+    # search (the steps in ω are at most 30 %, so following it there costs most of the
+    # budget: the Shuttle's starts near 0.01 rad/s took a quarter of its analysis)
+    omega_floor = CROSSING_FLOOR * omega0
     best = (0.0, omega0, q)
     qq = q.copy()
     lam_ref = lam0
