@@ -7,7 +7,9 @@ printing
 * ``open``      -- building the dialog's widgets (Python side),
 * ``first mu``  -- from the click to the first μ frequency solved (given to the live chart),
 * ``drawn``     -- from the click to the first live μ chart on screen (its Image widget),
-* ``verdict``   -- from the click to the verdict line (the Run's end), with the number of
+* ``verdict``   -- from the click to the verdict line on screen (the dialog's verdict
+  widget set; the final charts are drawn after it),
+* ``done``      -- from the click to the Run's end (final charts shown), with the number of
   live μ charts drawn meanwhile and the time spent drawing them,
 
 and, as the peer measured in the same run, ``analyse`` -- the same analysis called
@@ -71,15 +73,20 @@ def time_dialog(stem: str, timeout: float = 3600.0) -> dict[str, float | str]:
     live = d.live
 
     t_chart: list[float] = []
+    t_line: list[float] = []
 
     def watch() -> None:
-        while not d.job.done.is_set():
+        while not d.job.done.is_set() or not t_line:
             if live.n_points and not t_first:
                 t_first.append(time.perf_counter() - t_click)
             if d.charts["mu"].value and not t_chart:
                 t_chart.append(time.perf_counter() - t_click)
-            if t_first and t_chart:
+            if d.verdict.value and not t_line:  # the verdict line is on screen
+                t_line.append(time.perf_counter() - t_click)
+            if t_first and t_chart and t_line:
                 break
+            if d.job.done.is_set() and not d.verdict.value:
+                break  # failed or cancelled: no verdict line
             time.sleep(0.02)
         first.set()
 
@@ -87,16 +94,17 @@ def time_dialog(stem: str, timeout: float = 3600.0) -> dict[str, float | str]:
     if not d.job.join(timeout):
         d.on_cancel()
         nan = float("nan")
-        return {"open": t_open, "first mu": nan, "chart": nan, "verdict": nan, "v": "timeout",
-                "live": ""}  # fmt: skip
-    t_verdict = time.perf_counter() - t_click
+        return {"open": t_open, "first mu": nan, "chart": nan, "verdict": nan, "done": nan,
+                "v": "timeout", "live": ""}  # fmt: skip
+    t_done = time.perf_counter() - t_click
     first.wait(1.0)
     run = d.last_run
     return {
         "open": t_open,
         "first mu": t_first[0] if t_first else float("nan"),
         "chart": t_chart[0] if t_chart else float("nan"),
-        "verdict": t_verdict,
+        "verdict": t_line[0] if t_line else float("nan"),
+        "done": t_done,
         "v": run.verdict if run.ok else f"failed: {run.message[:60]}",
         "live": f"{live.drawings} live charts, {live.draw_seconds:.1f} s drawing",
     }
@@ -123,14 +131,14 @@ def main() -> None:
 
     print(
         f"{'file':14s} {'open':>7s} {'first mu':>9s} {'drawn':>7s} {'verdict':>8s} "
-        f"{'analyse':>8s}  verdict"
+        f"{'done':>7s} {'analyse':>8s}  verdict"
     )
     for stem in args.files:
         r = time_dialog(stem)
         peer = float("nan") if args.no_peer else time_analyse(stem)
         print(
             f"{stem:14s} {r['open']:6.2f}s {r['first mu']:8.1f}s {r['chart']:6.1f}s "
-            f"{r['verdict']:7.1f}s "
+            f"{r['verdict']:7.1f}s {r['done']:6.1f}s "
             f"{peer:7.1f}s  {r['v']} ({r['live']})",
             flush=True,
         )

@@ -82,6 +82,13 @@ def test_the_mu_chart_grows_before_the_run_ends(ticked_run):
     assert [c._dom_classes[0] for c in imgs] == ["ifl-plot-mu", "ifl-plot-nichols", "ifl-plot-bode"]
     assert all(c is d.charts[n] for c, n in zip(imgs, ("mu", "nichols", "bode"), strict=True))
     assert all(c.value[:8] == PNG and c.layout.display is None for c in imgs)
+    # Nichols and Bode are drawn once, when the loops are ready, and kept: they are the
+    # charts the final result gives when drawn anew
+    from ifl_nb.widgets.figures import run_pngs
+
+    fresh = run_pngs(d.last_run)
+    assert d.charts["nichols"].value == fresh["nichols"]
+    assert d.charts["bode"].value == fresh["bode"]
 
 
 def test_live_chart_draws_log_axes_with_the_mu_1_line():

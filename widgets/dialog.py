@@ -636,6 +636,7 @@ class UncertaintyDialog:
         self._write_to = self.model_folder.value if self.write_model.value else None
         # the charts of this Run, drawn as the results come (updated in place at the end)
         self.charts = {}
+        self._loop_pngs: dict[str, bytes] = {}  # Nichols and Bode, drawn once per Run
         for name in ("mu", "nichols", "bode"):
             img = w.Image(format="png", layout=w.Layout(max_width="700px", display="none"))
             img.add_class("ifl-plot-" + name)
@@ -679,8 +680,10 @@ class UncertaintyDialog:
             return
         try:
             run = SimpleNamespace(loops=loops, loop_omega=loop_omega)
-            _show_image(self.charts["nichols"], png_of(nichols_figure(run)))
-            _show_image(self.charts["bode"], png_of(bode_figure(run)))
+            for name, figure in (("nichols", nichols_figure), ("bode", bode_figure)):
+                png = png_of(figure(run))
+                self._loop_pngs[name] = png
+                _show_image(self.charts[name], png)
         except Exception:  # noqa: S110 - a failing chart must not stop the Run
             pass
 
@@ -718,7 +721,7 @@ class UncertaintyDialog:
             except Exception as exc:  # the verdict line must not hide the result
                 line = f"(no verdict line: {type(exc).__name__}: {exc})"
             self._set_verdict(line, result.verdict == "robust")
-        self.output.children = _result_widgets(result, self.charts)
+        self.output.children = _result_widgets(result, self.charts, getattr(self, "_loop_pngs", {}))
         self.progress.layout.display = "none"
         self.progress_text.value = ""
         self.cancel.layout.display = "none"
@@ -759,16 +762,19 @@ def _preload_analysis() -> None:
         pass
 
 
-def _result_widgets(result, charts: dict[str, w.Image] | None = None) -> list[w.Widget]:
+def _result_widgets(
+    result, charts: dict[str, w.Image] | None = None, drawn: dict[str, bytes] | None = None
+) -> list[w.Widget]:
     """The run's report: its message, then the μ, Nichols and Bode charts as images (the
-    live charts' Image widgets, given, updated in place with the final charts)."""
+    live charts' Image widgets, given, updated in place with the final charts; ``drawn``:
+    charts of this run already drawn, e.g. Nichols and Bode when the loops were ready)."""
     out: list[w.Widget] = [w.HTML(f"<pre>{html.escape(result.message)}</pre>")]
     if not result.ok:
         return out
     from ifl_nb.widgets.figures import run_pngs
 
     charts = charts or {}
-    for name, png in run_pngs(result).items():
+    for name, png in run_pngs(result, drawn).items():
         img = charts.get(name)
         if img is None:
             img = w.Image(format="png", layout=w.Layout(max_width="700px"))

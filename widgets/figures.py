@@ -79,12 +79,14 @@ def bode_figure(run: Any):
     return fig
 
 
-def run_pngs(run: Any) -> dict[str, bytes]:
-    """PNG images of the run's charts: "mu", and "nichols" and "bode" when it has loops."""
+def run_pngs(run: Any, drawn: dict[str, bytes] | None = None) -> dict[str, bytes]:
+    """PNG images of the run's charts: "mu", and "nichols" and "bode" when it has loops
+    (those in ``drawn``, already drawn from the same run, are reused)."""
+    drawn = drawn or {}
     out = {"mu": _png(mu_figure(run))}
     if run.loops:
-        out["nichols"] = _png(nichols_figure(run))
-        out["bode"] = _png(bode_figure(run))
+        for name, figure in (("nichols", nichols_figure), ("bode", bode_figure)):
+            out[name] = drawn[name] if name in drawn else _png(figure(run))
     return out
 
 
@@ -96,14 +98,18 @@ class LiveMuChart:
     `add` only records a point (any thread; the Run's worker calls it, so it must not
     slow the solver).  `start` runs a drawing thread that hands ``on_png(png)`` a new
     chart whenever points came in, at most every ``min_interval`` seconds and leaving
-    at least ``4 x`` the last drawing's time between two drawings (the drawing takes at
-    most a fifth of the time from the solver); `stop` ends it: no ``on_png`` after it
-    returns.
+    at least ``GAP x`` the last drawing's time between two drawings (the drawing, which
+    holds the interpreter lock most of the time, takes at most a tenth of the time from
+    the solver); `stop` ends it: no ``on_png`` after it returns.
 
     Parameters
     ----------
     min_interval : shortest time between two drawings, seconds.
     """
+
+    #: pause between two drawings, in units of the last drawing's time (measured with the
+    #: dialog's bench: 4 gave the CMG Run 14 drawings and 9.7 s of drawing in a 60 s Run)
+    GAP = 9.0
 
     def __init__(self, min_interval: float = 0.5) -> None:
         self.min_interval = float(min_interval)
@@ -180,7 +186,7 @@ class LiveMuChart:
                     pass
                 self.drawings += 1
                 self.draw_seconds += spent
-            self._stopped.wait(max(self.min_interval, 4.0 * spent))
+            self._stopped.wait(max(self.min_interval, self.GAP * spent))
 
     def figure(self):
         """The chart of the points so far (a matplotlib Figure)."""
