@@ -81,13 +81,14 @@ def plot_mu(
         # a log axis cannot show ω = 0 (robust_stability evaluates it): say it in the label
         at0 = w <= 0
         b0 = None
+        short = label  # the lower bound's and the certificate's legend entries
         if np.any(at0):
             b0 = b[at0][0]
             label = f"{label} (ω = 0: {b0[1]:.4g} ≤ μ ≤ {b0[0]:.4g})"
             w, b = w[~at0], b[~at0]
         (line,) = ax.plot(w, b[:, 0], "-", lw=1.6, label=f"{label} upper")
         if np.any(np.isfinite(b[:, 1])):
-            ax.plot(w, b[:, 1], "--", lw=1.2, color=line.get_color(), label=f"{label} lower")
+            ax.plot(w, b[:, 1], "--", lw=1.2, color=line.get_color(), label=f"{short} lower")
         if mark_peak and np.any(np.isfinite(b[:, 0])):
             k = int(np.nanargmax(b[:, 0]))
             # the peak over the whole axis: ω = 0 (drawn at the left edge) when it is higher
@@ -118,7 +119,7 @@ def plot_mu(
                     colors=line.get_color(),
                     linestyles=":",
                     lw=1.0,
-                    label=f"{label} certified bound (each interval)",
+                    label=f"{short} certified bound (each interval)",
                     gid=f"certified:{label}",
                 )
             # a peak in the right part of the axis gets its note on its left, so that the
