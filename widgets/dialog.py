@@ -240,6 +240,7 @@ class UncertaintyDialog:
         self._write_to: str | None = None
         self.live: LiveMuChart | None = None
         self.charts: dict[str, w.Image] = {}
+        self._loop_pngs: dict[str, bytes] = {}  # Nichols and Bode, drawn once per Run
 
         self.title = w.Text(
             value=editor.title,
@@ -636,7 +637,7 @@ class UncertaintyDialog:
         self._write_to = self.model_folder.value if self.write_model.value else None
         # the charts of this Run, drawn as the results come (updated in place at the end)
         self.charts = {}
-        self._loop_pngs: dict[str, bytes] = {}  # Nichols and Bode, drawn once per Run
+        self._loop_pngs = {}
         for name in ("mu", "nichols", "bode"):
             img = w.Image(format="png", layout=w.Layout(max_width="700px", display="none"))
             img.add_class("ifl-plot-" + name)
@@ -721,7 +722,7 @@ class UncertaintyDialog:
             except Exception as exc:  # the verdict line must not hide the result
                 line = f"(no verdict line: {type(exc).__name__}: {exc})"
             self._set_verdict(line, result.verdict == "robust")
-        self.output.children = _result_widgets(result, self.charts, getattr(self, "_loop_pngs", {}))
+        self.output.children = _result_widgets(result, self.charts, self._loop_pngs)
         self.progress.layout.display = "none"
         self.progress_text.value = ""
         self.cancel.layout.display = "none"

@@ -19,7 +19,7 @@ from threadpoolctl import threadpool_limits
 from ifl_nb.frequency import freqresp
 
 from .engine import MussvInfo, MussvOptions, mussv
-from .lower import zero_frequency_lower
+from .lower import eig_triples, track_eigenvalue, zero_frequency_lower
 from .structure import REAL, block_norms, delta_blocks, parse_blk
 
 
@@ -326,6 +326,16 @@ class Resolvent:
                 self.cv = c @ v
                 self.wb = np.linalg.solve(v, b)
 
+    @classmethod
+    def of(cls, sys) -> Resolvent:
+        """The resolvent of a state-space system (real A, complex B and C for the solves)."""
+        return cls(
+            np.asarray(sys.A, float),
+            np.asarray(sys.B, float) + 0j,
+            np.asarray(sys.C, float) + 0j,
+            np.asarray(sys.D, float),
+        )
+
     def __call__(self, w: float):
         """``(M(jω), dM/dω)``."""
         if self.lam is None:
@@ -335,18 +345,6 @@ class Resolvent:
         m = (self.cv * r[None, :]) @ self.wb + self.d
         dm = -1j * ((self.cv * (r * r)[None, :]) @ self.wb)
         return m, dm
-
-
-def _eig_lr(a):
-    from .lower import eig_triples
-
-    return eig_triples(a)
-
-
-def _track(a, lam, x, y, steps: int = 2):
-    from .lower import track_eigenvalue
-
-    return track_eigenvalue(a, lam, x, y, steps=steps)
 
 
 #: :func:`real_crossing` stops following a crossing below this fraction of its start
@@ -374,12 +372,7 @@ def real_crossing(
     """
     st = parse_blk(blk)
     if resolvent is None:
-        resolvent = Resolvent(
-            np.asarray(sys.A, float),
-            np.asarray(sys.B, float) + 0j,
-            np.asarray(sys.C, float) + 0j,
-            np.asarray(sys.D, float),
-        )
+        resolvent = Resolvent.of(sys)
     # index of each real 1×1 block in the rows of q / columns of M
     rpos_r, rpos_c = [], []
     r0 = c0 = 0
@@ -394,7 +387,7 @@ def real_crossing(
 
     def eig_near(w, qq, lam_ref):
         m, dm = resolvent(w)
-        ev, vl, vr = _eig_lr(m @ qq)
+        ev, vl, vr = eig_triples(m @ qq)
         if lam_ref is None:
             score = np.abs(ev) - 10 * np.abs(ev.imag) - 10 * np.maximum(-ev.real, 0)
             k = int(np.argmax(score))
@@ -408,11 +401,11 @@ def real_crossing(
         # the full decomposition, so the crossing returned is the same as without tracking
         lam, x, y, tracked = lam_ref, None, None, False
         for _ in range(newton):
-            if x is None or not tracked:
+            if not tracked:
                 lam, x, y, m, dm = eig_near(w, qq, lam)
             else:
                 m, dm = resolvent(w)
-                lam, x, y = _track(m @ qq, lam, x, y, steps=2)
+                lam, x, y = track_eigenvalue(m @ qq, lam, x, y, steps=2)
             s = np.vdot(y, x)
             dl = np.vdot(y, dm @ qq @ x) / s
             if abs(lam.imag) <= 1e-13 * abs(lam):
@@ -424,7 +417,7 @@ def real_crossing(
                         tracked = False  # not confirmed: go on with full decompositions
                         continue
                 return lam, w, x, y, m, dl
-            tracked = tracked or x is not None
+            tracked = True
             if dl.imag == 0:
                 break
             step = -lam.imag / dl.imag
@@ -866,12 +859,7 @@ def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> No
         if len(dirs) >= ndirs:
             break
     mstack = info_stack(sys, om)
-    res = Resolvent(
-        np.asarray(sys.A, float),
-        np.asarray(sys.B, float) + 0j,
-        np.asarray(sys.C, float) + 0j,
-        np.asarray(sys.D, float),
-    )
+    res = Resolvent.of(sys)
     # a crossing at ω with a unit direction gives at most the μ upper bound there: only
     # intervals near frequencies whose upper bound exceeds 0.9 × the best lower bound can
     # improve it (widened by one grid point on each side)
