@@ -489,6 +489,8 @@ def robust_stability(
     certify: bool = False,
     cert_tol: float = 1e-2,
     cert_max_points: int = 300,
+    certify_bnb: bool = False,
+    cert_bnb_nodes: int = 300,
     on_point=None,
 ) -> RobustStabilityResult:
     """Robust stability of the closed loop T11 against the normalised Δ.
@@ -545,6 +547,19 @@ def robust_stability(
         (larger: wider intervals, fewer frequencies, a looser bound).
     cert_max_points : int
         Budget of new frequencies of the covering (``axis_certified`` False when spent).
+    certify_bnb : bool
+        With ``certify``, on square structures with real blocks: aim the covering at the
+        best lower bound × (1 + ``cert_tol``) instead of the grid's D,G peak, and prove a
+        new frequency whose D,G bound is above the covering's bound by branch and bound on
+        the real blocks, every leaf box with its own realisation and D,G scaling, valid on
+        an interval found exactly as for one scaling (:class:`ifl_nb.mu.certificate.
+        BoxProof`); the target rises only where that fails.  The D,G bound of real
+        parameters near lightly damped modes can lie several times above μ (a 3-parameter
+        modal problem: 0.205 against 0.037 at 0.11 rad/s): this closes that gap for every
+        frequency.  ``mu_upper`` is then the covering's bound, and the upper bounds in
+        ``bounds`` are the tiles' where lower.
+    cert_bnb_nodes : int
+        Box budget of each frequency's branch and bound in ``certify_bnb``.
     on_point : callable, optional
         ``on_point(omega, upper, lower)`` as each frequency of the grid is solved (live
         charts; the peak search, ω = 0 and the covering are not reported).  Only
@@ -612,14 +627,25 @@ def robust_stability(
         zero = _zero_frequency(st, m0, om, opts, warm0, best, extra)
     cov = None
     if cert:
+        box = cert_bnb_nodes if certify_bnb and st.square and not st.all_complex else None
+        abcd = (a, b, c, d)
         cov = _certify_axis(
-            st, (a, b, c, d), om, bnd, info, zero, ev, best, extra, cert_tol, cert_max_points
+            st, abcd, om, bnd, info, zero, ev, best, extra, cert_tol, cert_max_points, box
         )
-        if cov.certified:  # the bound is the covering's; its frequency stays the pointwise peak's
+        if cov.certified and box is not None:  # the covering's bound, below the D,G values
+            best.up_v = cov.beta
+        elif cov.certified:  # the bound is the covering's; its frequency stays the pointwise peak's
             best.up_v = max(best.up_v, cov.beta)
     extra_w, extra_b = extra.w, extra.b
     up_w, up_v, lo_w, lo_v, lo_delta = best.up_w, best.up_v, best.lo_w, best.lo_v, best.lo_delta
     om_all, b_all = _merge_points(om, bnd, extra_w, extra_b)
+    if cov is not None and cov.certified and cov.boxes.get("proofs"):
+        # every point lies in a tile: μ there is at most the tile's bound
+        iv = cov.intervals
+        k = np.clip(np.searchsorted(iv[:, 0], om_all, side="right") - 1, 0, len(iv) - 1)
+        b_all[:, 0] = np.minimum(b_all[:, 0], iv[k, 2])
+        iu = int(np.nanargmax(b_all[:, 0]))
+        up_w = float(om_all[iu])
     branch = None
     if bnb_gap is not None and opts.upper and lo_v > 0:
         if any(bk.kind == REAL for bk in st.blocks):
@@ -663,13 +689,19 @@ def robust_stability(
         intervals=cov.intervals if cov is not None else np.zeros((0, 3)),
         axis_certified=bool(cov is not None and cov.certified),
         certificate_points=len(cov.new_points) if cov is not None else 0,
-        interval_scalings=[(p.omega, *p.raw) for p in cov.scalings] if cov is not None else [],
+        interval_scalings=[_tile_scaling(p) for p in cov.scalings] if cov is not None else [],
     )
 
 
-def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_points):
-    """The whole-axis covering of :func:`robust_stability` (see ``certify``)."""
-    from .certificate import cover_axis, make_scaling, with_modal_form
+def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_points, box=None):
+    """The whole-axis covering of :func:`robust_stability` (see ``certify``).
+
+    ``box``: None, or the node budget of the branch and bound of ``certify_bnb``: the
+    covering then aims at the best lower bound × (1 + tol), and a new frequency whose D,G
+    bound is above the covering's target is proven below it by branch and bound on the
+    real blocks (:func:`ifl_nb.mu.certificate.box_proof`) before the target is raised.
+    """
+    from .certificate import box_proof, cover_axis, make_scaling, with_modal_form
 
     with threadpool_limits(limits=1, user_api="blas"):
         abcd = with_modal_form(abcd)
@@ -684,21 +716,73 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
     grid_top = float(np.nanmax(bnd[:, 0]))
     if zero is not None:
         grid_top = max(grid_top, float(zero[3]))
+    target = min(top, grid_top) * (1.0 + tol)
+    if box is not None and best.lo_v > 0:
+        target = min(target, best.lo_v * (1.0 + tol))
     deltas = {}
+    boxes = {"nodes": 0, "proofs": 0, "failed": 0}
+    proofs: list = []  # BoxProofs so far (the nearest in ω of the same claim starts the next)
 
-    def solve(w):
+    def solve(w, level):
         bb, inf = ev(w, "cert")
+        bb = bb[0]
         deltas[w] = inf.delta[0]
-        return make_scaling(abcd, w, *inf.dg), bb[0]
+        sc = make_scaling(abcd, w, *inf.dg)
+        if box is None or sc is None or sc.beta * (1.0 + tol) <= level:
+            return sc, bb
+        claim = level
+        for _ in range(2):
+            near = [p for p in proofs if p.claim == claim]
+            lw = np.log(max(w, 1e-300))
+            start = (
+                min(near, key=lambda p: abs(np.log(max(p.omega, 1e-300)) - lw)) if near else None
+            )
+            with threadpool_limits(limits=1, user_api="blas"):
+                proof, res = box_proof(abcd, st, w, claim, tol, max_nodes=box, start=start)
+            boxes["nodes"] += res.nodes
+            if proof is not None:
+                boxes["proofs"] += 1
+                proofs.append(proof)
+                return proof, bb
+            if res.delta is None:
+                break
+            # a destabilising Δ inside the box: a better lower bound; try just above it
+            from .lower import certify as certify_delta
 
-    cov = cover_axis(
-        abcd, pts, solve, tol=tol, max_points=max_points, target=min(top, grid_top) * (1.0 + tol)
-    )
+            resid, val = certify_delta(st, st.pad(response_at(abcd, w)), res.delta)
+            best.offer_lower(w, float(val), st.unpad_delta(res.delta), strict=True)
+            claim = max(claim, val * (1.0 + tol))
+            if claim >= sc.beta * (1.0 + tol):
+                break
+        boxes["failed"] += 1
+        return sc, bb
+
+    cov = cover_axis(abcd, pts, solve, tol=tol, max_points=max_points, target=target)
+    cov.boxes = boxes
     for w, bb in cov.new_points:
         extra.add(w, bb)
-        best.offer_upper(w, float(bb[0]))
+        if box is None:
+            best.offer_upper(w, float(bb[0]))
         best.offer_lower(w, float(bb[1]), deltas[w])
     return cov
+
+
+def _tile_scaling(p) -> tuple:
+    """``(ω, dl, dr, g)`` of a tile's D,G scaling; ``(ω, None, None, leaves)`` for a tile
+    proven by branch and bound (``leaves``: per box ``(centre, radius, realisation,
+    Scaling)``)."""
+    from .certificate import BoxProof
+
+    if isinstance(p, BoxProof):
+        return (p.omega, None, None, p.leaves)
+    return (p.omega, *p.raw)
+
+
+def response_at(abcd, w: float) -> np.ndarray:
+    """``M(jω)`` at one frequency (rad/s) of ``(A, B, C, D[, ModalForm])``."""
+    from .certificate import response
+
+    return response(abcd, np.array([float(w)]))[0]
 
 
 @dataclass

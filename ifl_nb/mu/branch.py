@@ -52,6 +52,7 @@ class Leaf:
     radius: np.ndarray
     d: np.ndarray
     g: np.ndarray
+    params: np.ndarray | None = field(default=None, repr=False)
 
 
 @dataclass
@@ -185,6 +186,9 @@ def prove_upper(
     accuracy: float = 1e-3,
     keep_leaves: bool = True,
     search_every: int = 16,
+    leaf_level: float = 1.0 - LEAF_MARGIN,
+    early_stop: bool = True,
+    boxes: list[Leaf] | None = None,
 ) -> BranchResult:
     """Try to prove ``μ(M) < beta`` by branch and bound on the real blocks.
 
@@ -212,6 +216,18 @@ def prove_upper(
         first box that fails (the root) and of every ``search_every``-th after it: a Δ'
         with ``μ``-lower ≥ 1 there gives the destabilising ``Δ = C + R Δ'`` of the
         original problem, which ends the search (``beta`` cannot be proven).  0: never.
+    leaf_level : float
+        A box is certified when its D,G value is at most this (≤ ``1 - LEAF_MARGIN``).  A
+        lower level leaves each leaf's scaling room to stay valid at nearby frequencies
+        (the whole-axis covering of :func:`ifl_nb.mu.analysis.robust_stability` proves
+        its leaves at ``1 / (1 + cert_tol)``).
+    early_stop : bool
+        Stop each box's D,G optimisation as soon as it certifies the box (fastest proof);
+        False: optimise it to ``accuracy`` (leaves with the most room below the level).
+    boxes : list of Leaf, optional
+        Start from this partition of the box instead of the whole box (e.g. the leaves of a
+        proof at a nearby frequency, for the same ``beta``): each box is first tried with
+        its own scalings.  The boxes must tile ``|δ| ≤ 1/beta`` (not checked).
 
     Returns
     -------
@@ -223,10 +239,15 @@ def prove_upper(
     nreal = len(reals)
     sc = Scalings(st)
     rad0 = np.full(nreal, 1.0 / beta)
-    stack = [(np.zeros(nreal), rad0, None, p0)]
+    if boxes:
+        stack = [(b.centre, b.radius, (b.d, b.g), b.params) for b in boxes[::-1]]
+    else:
+        stack = [(np.zeros(nreal), rad0, None, p0)]
     nodes = solves = fails = 0
     leaves: list[Leaf] = []
-    thr = (1.0 - LEAF_MARGIN) ** 2
+    if not 0.0 < leaf_level <= 1.0 - LEAF_MARGIN:
+        raise ValueError(f"prove_upper: leaf_level must be in (0, 1 - {LEAF_MARGIN}]")
+    thr = leaf_level**2
     while stack:
         centre, radius, dg, p = stack.pop()
         nodes += 1
@@ -247,16 +268,23 @@ def prove_upper(
                 well = np.linalg.cond(a) <= COND_MAX
                 if well:
                     if keep_leaves:
-                        leaves.append(Leaf(centre, radius, dg[0], dg[1]))
+                        leaves.append(Leaf(centre, radius, dg[0], dg[1], p))
                     continue
-        res = upper_bound(sc, mp, p, accuracy=accuracy, newton=True, target=1.0 - 2 * LEAF_MARGIN)
+        res = upper_bound(
+            sc,
+            mp,
+            p,
+            accuracy=accuracy,
+            newton=True,
+            target=leaf_level - LEAF_MARGIN if early_stop else None,
+        )
         solves += 1
-        if res.bound <= 1.0 - LEAF_MARGIN and not res.fallback:
+        if res.bound <= leaf_level and not res.fallback:
             if well is None:
                 well = np.linalg.cond(a) <= COND_MAX
             if well:
                 if keep_leaves:
-                    leaves.append(Leaf(centre, radius, res.d, res.g))
+                    leaves.append(Leaf(centre, radius, res.d, res.g, res.params))
                 continue
         fails += 1
         if search_every and (fails - 1) % search_every == 0:

@@ -50,6 +50,12 @@ IMAG_TOL = 1e-6
 LEVEL_MARGIN = 1e-5
 
 
+#: D,G level at which the leaves of a branch-and-bound proof are certified (against 1):
+#: measured on a 3-parameter modal problem near its resonances, 0.8 gave intervals 1.5-15x
+#: wider than 0.99 for 1.3-1.6x the boxes; 0.5 no wider than 0.67 for twice the boxes
+BOX_LEAF_LEVEL = 0.8
+
+
 @dataclass
 class Scaling:
     """One D,G scaling and the normalised realisation it gives (see the module docstring).
@@ -243,6 +249,129 @@ def interval(abcd, sc: Scaling, beta: float):
     return lo, hi
 
 
+def box_realisation(abcd, centre: np.ndarray, radius: np.ndarray) -> tuple:
+    """Realisation of ``M'(s) = (I - M(s) C)⁻¹ M(s) R`` for one box of the real blocks.
+
+    ``C = diag(centre)`` and ``R = diag(radius)`` act on the (square) Δ channels.  With
+    ``E = (I - C D)⁻¹`` the loop ``w = C z + v`` around ``(A, B, Cs, D)`` gives
+    ``A' = A + B E C Cs``, ``B' = B E R``, ``C' = (I - D C)⁻¹ Cs``, ``D' = D E R``.
+    ``det(I - M(jω) C) = det(I - D C) det(jωI - A') / det(jωI - A)``: the box's centre
+    loop has a pole at jω exactly where ``I - M(jω) C`` is singular.
+    """
+    a, b, c, d = abcd[:4]
+    k = d.shape[0]
+    e = np.linalg.inv(np.eye(k) - centre[:, None] * d)  # (I - C D)⁻¹
+    ec = e * centre[None, :]  # E C
+    a2 = a + b @ ec @ c
+    b2 = (b @ e) * radius[None, :]
+    c2 = np.linalg.solve(np.eye(k) - d * centre[None, :], c)
+    d2 = (d @ e) * radius[None, :]
+    return a2, b2, c2, d2
+
+
+@dataclass
+class BoxProof:
+    """A branch-and-bound proof of ``μ(M(jω)) < claim`` at one frequency, and the interval
+    around it on which every box of the proof stays certified.
+
+    Each leaf box (centre ``C``, half-widths ``R`` of the real blocks) has its own
+    realisation ``M'(s)`` (:func:`box_realisation`) and a D,G scaling proving
+    ``μ(M'(jω)) < 1`` at ``omega``; on the intersection of the leaves' intervals (each found
+    exactly as for one scaling, with the bound 1) every Δ of the box ``|δ| ≤ 1/claim`` keeps
+    ``I - M(jω) Δ`` regular.  A leaf whose centre loop ``A'`` is not stable refuses the
+    proof (its centre would be a destabilising Δ).
+
+    Attributes
+    ----------
+    omega, claim : float
+        Frequency (rad/s) and the bound proven there.
+    beta : float
+        ``claim / (1 + tol)``: the value the covering compares with its target (the leaves
+        were certified at this level, so a proof never raises the target).
+    leaves : list of (tuple, Scaling)
+        Each leaf's realisation ``(A', B', C', D')`` and its scaling.
+    lo, hi : float
+        The certified interval (rad/s).
+    nodes : int
+        Boxes examined by the branch and bound.
+    boxes : list of Leaf
+        The leaves (centre, half-widths, D, G) of :func:`ifl_nb.mu.branch.prove_upper`.
+    """
+
+    omega: float
+    claim: float
+    beta: float
+    leaves: list = field(default_factory=list)
+    lo: float = np.nan
+    hi: float = np.nan
+    nodes: int = 0
+    boxes: list = field(default_factory=list, repr=False)
+
+    def interval(self) -> tuple[float, float]:
+        """Intersection of the leaves' certified intervals around ``omega``."""
+        lo, hi = 0.0, np.inf
+        w0 = self.omega
+        for abcd, sc in self.leaves:
+            a_lo, a_hi = interval(abcd, sc, 1.0)
+            lo, hi = max(lo, a_lo), min(hi, a_hi)
+            if hi <= w0 and lo >= w0:
+                break
+        return lo, hi
+
+
+def box_proof(
+    abcd,
+    st,
+    omega: float,
+    claim: float,
+    tol: float,
+    *,
+    max_nodes: int = 400,
+    leaf_level: float = BOX_LEAF_LEVEL,
+    start: BoxProof | None = None,
+):
+    """Branch and bound at ``omega`` proving ``μ < claim`` (:func:`ifl_nb.mu.branch.
+    prove_upper`), as a :class:`BoxProof` (``beta = claim / (1 + tol)``).
+
+    Every leaf is certified at ``leaf_level`` (its D,G value at most that, against 1 for the
+    claim): room for its scaling to stay valid on an interval around ``omega``.  ``start``:
+    a proof of the same claim at a nearby frequency, whose boxes (and their scalings) the
+    search starts from: only the boxes its scalings no longer certify are solved again.
+
+    Returns ``(proof or None, BranchResult)``: None when the search did not prove the claim
+    (budget, a destabilising Δ found: ``result.delta``), or a leaf's centre loop is not
+    stable.  ``st`` must be square (no padding), with real blocks.
+    """
+    from .branch import _box_matrices, _real_blocks, prove_upper
+
+    m = response(abcd, np.array([omega]))[0]
+    boxes = start.boxes if start is not None and start.claim == claim else None
+    res = prove_upper(
+        st, m, claim, max_nodes=max_nodes, leaf_level=leaf_level, early_stop=False, boxes=boxes
+    )
+    if not res.proven:
+        return None, res
+    n = st.n
+    reals = _real_blocks(st)
+    proof = BoxProof(
+        float(omega), float(claim), float(claim) / (1.0 + tol), nodes=res.nodes, boxes=res.leaves
+    )
+    for leaf in res.leaves:
+        cdiag = np.zeros(n)
+        _, _, rdiag = _box_matrices(st, m, claim, leaf.centre, leaf.radius)
+        for k, b in enumerate(reals):
+            cdiag[b.sl] = leaf.centre[k]
+        real = box_realisation(abcd, cdiag, rdiag)
+        if real[0].shape[0] and np.max(np.linalg.eigvals(real[0]).real) >= 0:
+            return None, res
+        # (no modal form: the interval evaluates each leaf at a few frequencies only)
+        sc = make_scaling(real, omega, leaf.d, leaf.d, leaf.g)
+        if sc is None:
+            return None, res
+        proof.leaves.append((real, sc))
+    return proof, res
+
+
 @dataclass
 class Covering:
     """Result of :func:`cover_axis`.
@@ -264,6 +393,10 @@ class Covering:
         Frequencies solved for the covering and the engine's bounds there.
     hamiltonians : int
         Number of Hamiltonian eigenvalue problems solved.
+    boxes : dict
+        Branch and bound of the covering (``solve`` returning :class:`BoxProof`): boxes
+        examined (``"nodes"``), frequencies proven (``"proofs"``) and not (``"failed"``);
+        set by the caller.
     """
 
     intervals: np.ndarray
@@ -273,6 +406,7 @@ class Covering:
     scalings: list = field(default_factory=list)
     new_points: list = field(default_factory=list)
     hamiltonians: int = 0
+    boxes: dict = field(default_factory=dict)
 
 
 def cover_axis(
@@ -293,7 +427,9 @@ def cover_axis(
     points : list of Scaling
         Scalings already solved (e.g. on a grid, and at ω = 0).
     solve : callable
-        ``solve(ω) -> (Scaling or None, bounds)``: a new D,G scaling at ω.
+        ``solve(ω, target) -> (Scaling, BoxProof or None, bounds)``: a new D,G scaling at
+        ω, or a :class:`BoxProof` of ``μ < claim ≤ target`` there (``target`` is the
+        covering's current bound).
     tol : float
         Relative margin of the target above the bounds of the solved points.
     max_points : int
@@ -324,8 +460,13 @@ def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
     new_points: list = []
     nham = 0
 
-    def claim(p: Scaling) -> None:
+    def claim(p) -> None:
         nonlocal target, nham
+        if isinstance(p, BoxProof):  # proven at its own claim (at most the target)
+            p.lo, p.hi = p.interval()
+            nham += len(p.leaves)
+            done.append(p)
+            return
         if p.beta * (1.0 + tol) > target:
             target = p.beta * (1.0 + tol)
         p.claim = target
@@ -352,7 +493,7 @@ def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
         if solved_new >= max_points:
             break
         w = _next_frequency(done, x, y, kappa)
-        sc, bnds = solve(w)
+        sc, bnds = solve(w, target)
         solved_new += 1
         new_points.append((w, bnds))
         if sc is None:

@@ -1,0 +1,137 @@
+"""Whole-axis certificate with branch and bound (``robust_stability(certify_bnb=True)``).
+
+Checked against independent truth:
+
+- the box realisation against the direct formula ``(I - M C)⁻¹ M R`` at sample frequencies;
+- a branch-and-bound proof's interval against a direct evaluation of every leaf's D,G
+  inequality at frequencies inside it, and its leaves against the box they must tile;
+- the certified margin interval against a referee written here: a dense search of the
+  parameter box along rays (vertices and random points of the box surface), with the
+  closed loop's eigenvalues computed from its own formula, frequency free.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from ifl_nb.frequency import freqresp
+from ifl_nb.mu import robust_stability
+from ifl_nb.mu.certificate import box_proof, box_realisation, response, with_modal_form
+from ifl_nb.mu.problems import random_modal_lft
+from ifl_nb.mu.structure import parse_blk
+from ifl_nb.mu.upper import check_lmi
+
+
+def _abcd(sys):
+    return tuple(np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
+
+
+def test_box_realisation_is_the_centred_and_scaled_loop():
+    a, b, c, d = _abcd(random_modal_lft(3, 4, seed=7))
+    rng = np.random.default_rng(0)
+    centre = rng.uniform(-2, 2, 3)
+    radius = rng.uniform(0.5, 3, 3)
+    real = box_realisation((a, b, c, d), centre, radius)
+    w = np.array([0.05, 0.3, 1.7, 12.0])
+    got = freqresp(real, w, method="direct")
+    m = freqresp((a, b, c, d), w, method="direct")
+    for k in range(w.size):
+        want = np.linalg.solve(np.eye(3) - m[k] * centre[None, :], m[k]) * radius[None, :]
+        np.testing.assert_allclose(got[k], want, rtol=1e-9, atol=1e-12)
+
+
+def test_box_proof_interval_holds_at_every_sampled_frequency():
+    sys = random_modal_lft(3, 5, seed=1)
+    abcd = with_modal_form(_abcd(sys))
+    st = parse_blk([[-1, 0]] * 3)
+    claim, w0 = 0.09, 0.08  # D,G alone gives 0.17 here; the real μ is 0.036
+    proof, res = box_proof(abcd, st, w0, claim, 0.01, max_nodes=400)
+    assert proof is not None and res.proven
+    assert len(proof.leaves) > 1  # one D,G scaling does not prove it: the boxes do
+    # the leaves tile the box |δ_i| <= 1/claim: volumes add up, no two overlap
+    vol = sum(np.prod(2 * leaf.radius) for leaf in res.leaves)
+    assert vol == pytest.approx((2 / claim) ** 3, rel=1e-12)
+    for la, lb in itertools.combinations(res.leaves, 2):
+        sep = np.abs(la.centre - lb.centre) >= (la.radius + lb.radius) * (1 - 1e-12)
+        assert sep.any()
+    lo, hi = proof.interval()
+    assert lo < w0 < hi
+    # every leaf's inequality at frequencies inside (from M(jω) directly, not the
+    # leaves' realisations), and violated by some leaf just outside when a crossing ends it
+    ws = np.linspace(lo, hi, 41)[1:-1]
+    m = response(abcd, ws)
+    for k in range(ws.size):
+        for leaf in res.leaves:
+            mc = np.linalg.solve(np.eye(3) - m[k] * leaf.centre[None, :], m[k])
+            _, ok = check_lmi(mc * leaf.radius[None, :], leaf.d, leaf.g, 1.0)
+            assert ok, (ws[k], leaf.centre)
+    out = response(abcd, np.array([hi * (1 + 1e-4)]))[0]
+    viol = []
+    for leaf in res.leaves:
+        mc = np.linalg.solve(np.eye(3) - out * leaf.centre[None, :], out)
+        viol.append(not check_lmi(mc * leaf.radius[None, :], leaf.d, leaf.g, 1.0)[1])
+    assert any(viol)
+
+
+def _alpha(sys, delta: np.ndarray) -> float:
+    """Spectral abscissa of the loop closed with w = diag(δ) z, from its own formula."""
+    a, b, c, d = _abcd(sys)
+    dd = np.diag(delta)
+    acl = a + b @ dd @ np.linalg.solve(np.eye(len(delta)) - d @ dd, c)
+    return float(np.max(np.linalg.eigvals(acl).real))
+
+
+def _referee_margin(sys, n: int, samples: int, seed: int = 0) -> float:
+    """Smallest scale t of the box |δ_i| <= t holding a destabilising δ, by rays."""
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(-1, 1, (samples, n))
+    pts[np.arange(samples), rng.integers(0, n, samples)] = rng.choice([-1.0, 1.0], samples)
+    pts = np.vstack([np.array(list(itertools.product([-1.0, 1.0], repeat=n))), pts])
+
+    def unstable(delta: np.ndarray) -> bool:
+        return _alpha(sys, delta) >= 0
+
+    best = np.inf
+    ts = np.geomspace(0.5, 100, 160)
+    for p in pts:
+        prev = 0.0
+        for t in ts:
+            if t >= best:
+                break
+            if unstable(t * p):
+                lo, hi = prev, t
+                for _ in range(40):
+                    mid = 0.5 * (lo + hi)
+                    lo, hi = (lo, mid) if unstable(mid * p) else (mid, hi)
+                best = hi
+                break
+            prev = t
+    return best
+
+
+@pytest.mark.parametrize("n, seed", [(2, 1)])
+def test_certified_margin_interval_is_tight_against_the_referee(n, seed):
+    sys = random_modal_lft(n, 5, seed=seed)
+    blk = [[-1, 0]] * n
+    res = robust_stability(sys, blk, certify=True, certify_bnb=True, cert_tol=5e-3)
+    assert res.axis_certified
+    ref = _referee_margin(sys, n, samples=300)
+    # the certified lower end is below every destabilising scale the referee finds
+    assert res.margin_lower <= ref * (1 + 1e-9)
+    # the reported Δ (size margin_upper) destabilises: past it the loop is unstable, and
+    # it is not much above the referee's smallest
+    delta = np.diag(res.delta).real
+    assert np.max(np.abs(delta)) == pytest.approx(res.margin_upper, rel=1e-9)
+    assert _alpha(sys, delta * (1 + 1e-4)) > 0
+    assert _alpha(sys, delta * 0.98) < 0
+    assert res.margin_upper <= ref * (1 + 2e-3)
+    # the interval is at most 1 % wide (the D,G covering alone: as wide as cert_tol allows
+    # where the D,G bound is tight, several times wider near lightly damped modes)
+    assert res.margin_upper / res.margin_lower - 1 <= 0.01
+    # the plotted upper bounds never fall below the lower bounds
+    lo = res.bounds[:, 1]
+    ok = np.isnan(lo) | (res.bounds[:, 0] >= lo * (1 - 1e-9) - 1e-12)
+    assert ok.all()
