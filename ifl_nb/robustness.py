@@ -104,6 +104,18 @@ class PartResult:
         Complex μ with the same structure (None when not computed).
     seconds : float
         Wall time of this part's μ computations, s.
+    mu_options : dict
+        The keyword arguments ``robust_stability`` was called with for this part (the
+        example's, ``analyse``'s ``mu_options`` and ``certify``), reused by
+        :meth:`sensitivity`.
+    plant : UncertainPlant or None
+        The IFL plant the pairs index (its ``table`` and ``blocks`` map pairs to physical
+        parameters).
+
+    The result in the user's words (:mod:`ifl_nb.report`): :meth:`report`,
+    :meth:`parameter_table` (the destabilising Δ per parameter, in the dataset's units),
+    :meth:`pair_deltas` (per pair, the seed's sign), :attr:`verified_pole`,
+    :meth:`certificate` and :meth:`sensitivity` (the margin when one range shrinks).
     """
 
     name: str
@@ -116,6 +128,8 @@ class PartResult:
     real: Any = None
     complex: Any = None
     seconds: float = 0.0
+    mu_options: dict[str, Any] = field(default_factory=dict, repr=False)
+    plant: Any = field(default=None, repr=False, compare=False)
 
     @property
     def n_pairs(self) -> int:
@@ -131,6 +145,68 @@ class PartResult:
         if not self.nominally_stable:
             return "nominally unstable"
         return verdict_of(self.real.robustly_stable)
+
+    # ---- the result in the user's words (ifl_nb.report) -------------------------------
+    def pair_deltas(self):
+        """The destabilising Δ per pair in the seed's sign (:func:`ifl_nb.report.pair_deltas`)."""
+        from ifl_nb.report import pair_deltas
+
+        return pair_deltas(self)
+
+    def parameter_table(self):
+        """The destabilising Δ per physical parameter: δ, the value it implies (dataset
+        units), the contribution (:func:`ifl_nb.report.parameter_table`)."""
+        from ifl_nb.report import parameter_table
+
+        return parameter_table(self)
+
+    @property
+    def verified_pole(self) -> complex:
+        """The pole nearest ``j·ω_c`` of ``T11`` closed with the seed-sign Δ, recomputed
+        (1/s; real part ~0; :func:`ifl_nb.report.verified_pole`)."""
+        from ifl_nb.report import verified_pole
+
+        return verified_pole(self)
+
+    def certificate(self):
+        """The real result's whole-axis certificate in a few numbers
+        (:class:`ifl_nb.report.CertificateSummary`)."""
+        from ifl_nb.report import certificate_summary
+
+        return certificate_summary(self.real)
+
+    def sensitivity(self, parameters=None, *, top: int = 3, shrink: float = 0.25):
+        """The margin bounds when one parameter's range shrinks by ``shrink`` (one real μ
+        analysis per parameter; default the ``top`` largest contributors;
+        :func:`ifl_nb.report.sensitivity`)."""
+        from ifl_nb.report import sensitivity
+
+        return sensitivity(self, parameters, top=top, shrink=shrink)
+
+    def report(self, top: int = 3, sensitivity: Any = False) -> str:
+        """This part's result in plain words.
+
+        Parameters
+        ----------
+        top : int
+            Number of largest contributors named (and analysed with ``sensitivity=True``).
+        sensitivity : bool or DataFrame
+            True: also compute :meth:`sensitivity` for the ``top`` contributors (one real μ
+            analysis each) and say what each 25 % shrink does to the margin; a DataFrame:
+            a :meth:`sensitivity` computed before; False (default): no sensitivity.
+
+        Returns
+        -------
+        str
+        """
+        from ifl_nb.report import part_report
+
+        sens = sensitivity
+        if sensitivity is True:
+            sens = self.sensitivity(top=top) if self.real is not None else None
+        elif sensitivity is False:
+            sens = None
+        return part_report(self, top=top, sensitivity_table=sens)
 
     def statement(self) -> str:
         """The verdict of this part in plain words, with its numbers."""
@@ -229,6 +305,73 @@ class RobustnessAnalysis:
         ]
         lines += [p.statement() for p in self.parts.values()]
         return "\n".join(lines)
+
+    def report(self, top: int = 3, sensitivity: Any = False) -> str:
+        """The result in plain words: the verdict, then one paragraph per part
+        (:meth:`PartResult.report`: margin in % of the stated ranges, the destabilising
+        combination and its verified pole, the certificate, the largest contributors with
+        the parameter values they imply) and the grid warnings.
+
+        Parameters
+        ----------
+        top : int
+            Number of contributors named per part.
+        sensitivity : bool or DataFrame
+            True: compute each part's :meth:`PartResult.sensitivity` for its ``top``
+            contributors (one real μ analysis each); a DataFrame of :meth:`sensitivity`
+            (its ``part`` column says which part each row belongs to); False: none.
+
+        Returns
+        -------
+        str
+        """
+        from ifl_nb.verdict import verdict_warnings
+
+        title = getattr(self.plant, "title", "vehicle")
+        lines = [
+            f"{title}: {self.verdict.upper()} against its {self.n_pairs} uncertainty pairs "
+            "(one independent real delta per pair; 100 % = the stated ranges)."
+        ]
+        for p in self.parts.values():
+            sens = sensitivity
+            if hasattr(sensitivity, "columns"):
+                sens = sensitivity[sensitivity["part"] == p.name].drop(columns="part")
+            lines.append(p.report(top=top, sensitivity=sens))
+        lines += [f"WARNING: {w}" for w in verdict_warnings(self)]
+        return "\n".join(lines)
+
+    def parameter_table(self):
+        """:meth:`PartResult.parameter_table` of every part, with a ``part`` column."""
+        import pandas as pd
+
+        tabs = [p.parameter_table().assign(part=p.name) for p in self.parts.values() if p.real]
+        return pd.concat(tabs) if tabs else pd.DataFrame()
+
+    def sensitivity(self, parameters=None, *, top: int = 3, shrink: float = 0.25):
+        """:meth:`PartResult.sensitivity` of every analysed part, with a ``part`` column.
+
+        ``parameters`` (keys or short labels) are analysed in each part that holds a pair of
+        theirs; default: each part's ``top`` largest contributors.  One real μ analysis per
+        (part, parameter).
+        """
+        import pandas as pd
+
+        from ifl_nb.report import parameter_table
+
+        tabs = []
+        for p in self.parts.values():
+            if p.real is None:
+                continue
+            if parameters is None:
+                names = None
+            else:
+                tab = parameter_table(p)
+                have = set(tab.index) | {str(x) for x in tab["label"]}
+                names = [x for x in parameters if str(x).strip() in have or x in have]
+                if not names:
+                    continue
+            tabs.append(p.sensitivity(names, top=top, shrink=shrink).assign(part=p.name))
+        return pd.concat(tabs) if tabs else pd.DataFrame()
 
     def summary(self):
         """One row per part: pairs, real and complex μ bounds, margin, frequencies, verdict."""
@@ -455,6 +598,7 @@ def analyse(
         labels = [plant.pair_labels[k] for k in pairs]
         blk = np.tile([-1, 0], (len(pairs), 1))
         part = PartResult(name, t11, list(pairs), labels, blk, om, _closed_loop_poles(t11))
+        part.plant = plant
         if part.nominally_stable:
             step(lo, f"{name}: real mu on {om.size} frequencies")
             hook_opts = getattr(example, "mu_options", None) if example is not None else None
@@ -462,6 +606,7 @@ def analyse(
             mu_kw.update(mu_options or {})
             if certify:
                 mu_kw["certify"] = True
+            part.mu_options = dict(mu_kw)
             part.real = robust_stability(t11, blk, om, **mu_kw, **_points(on_point, name, "real"))
             if complex_mu:
                 step(lo + 0.7 * (hi - lo), f"{name}: complex mu")
