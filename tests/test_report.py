@@ -234,15 +234,17 @@ def test_the_report_states_the_results_numbers(lb):
     w = r.critical_frequency
     assert ("omega = 0" if w == 0 else f"{w:.4g} rad/s") in text
     assert f"closed-loop pole {part.verified_pole.real:.3g}" in text and "verified" in text
-    for key, row in tab.head(3).iterrows():
+    for _, row in tab.head(3).iterrows():
         assert f"{row['label']} (delta = {row['delta']:+.3g} -> {row['value']:.4g}" in text
     assert tab.index[3] not in text and tab["label"].iloc[3] + " (" not in text
+    said = text.replace("Shrinking", "shrinking")
     for _, row in sens.iterrows():
         lo, hi = 100 * row["margin_lower"], 100 * row["margin_upper"]
-        assert f"shrinking {row['label']}'s range by 25 % raises the margin to {lo:.4g}–" in (
-            text.lower()[0] + text[1:]
-        ).replace("Shrinking", "shrinking")
-        assert f"{hi:.4g} %" in text
+        assert (
+            f"shrinking {row['label']}'s range by 25 % raises the margin to {lo:.4g}–{hi:.4g} %"
+            in said
+        )
+    assert f"(now {100 * r.margin_lower:.4g}–{100 * r.margin_upper:.4g} %)" in text
 
 
 def test_the_analysis_report_has_every_part_and_the_table(lb):
