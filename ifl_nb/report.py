@@ -298,6 +298,9 @@ class CertificateSummary:
         Frequencies the covering solved beyond the grid and ω = 0.
     grid_points : int
         Frequencies evaluated in all (grid, refinement, ω = 0, covering).
+    n_at_max : int
+        Intervals whose β equals ``beta_max`` (the covering raises β only where it must, so
+        often all of them).
     """
 
     certified: bool
@@ -309,14 +312,19 @@ class CertificateSummary:
     beta_max_to: float
     extra_points: int
     grid_points: int
+    n_at_max: int = 0
 
     def sentence(self) -> str:
         """The certificate in plain words."""
         if self.certified:
+            where = (
+                f"on all {self.n_intervals}"
+                if self.n_at_max == self.n_intervals
+                else f"on {_band(self.beta_max_from, self.beta_max_to)}"
+            )
             return (
                 f"certified for every frequency: {self.n_intervals} intervals cover 0 to "
-                f"infinity, the largest bound beta = {self.beta_max:.4g} on "
-                f"{_band(self.beta_max_from, self.beta_max_to)}"
+                f"infinity, the largest bound beta = {self.beta_max:.4g} {where}"
             )
         return (
             f"certified on the {self.grid_points} frequencies evaluated only (not between "
@@ -357,6 +365,7 @@ def certificate_summary(result: Any) -> CertificateSummary:
         beta_max_to=float(bhi),
         extra_points=int(getattr(result, "certificate_points", 0)),
         grid_points=int(np.asarray(result.omega).size),
+        n_at_max=int(np.sum(iv[:, 2] >= bmax * (1 - 1e-12))) if n else 0,
     )
 
 
@@ -507,8 +516,8 @@ def _contributor(row: Any) -> str:
     name = row["label"]
     if np.isfinite(row["value"]):
         unit = f" {row['unit']}" if row["unit"] and row["unit"] != "-" else ""
-        return f"{name} (delta = {row['delta']:+.3g} -> {row['value']:.4g}{unit})"
-    ds = ", ".join(f"{x:+.3g}" for x in row["deltas"])
+        return f"{name} (delta = {row['delta']:+.4g} -> {row['value']:.4g}{unit})"
+    ds = ", ".join(f"{x:+.4g}" for x in row["deltas"])
     if row["rank"] > 1:
         return f"{name} (deltas {ds} on its {row['rank']} pairs: no single physical value)"
     return f"{name} (delta = {ds})"

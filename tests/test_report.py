@@ -135,7 +135,7 @@ def test_the_lifting_body_parameters_map_to_their_values_and_units(lb):
     assert np.isnan(xcg["value"]) and np.isnan(xcg["delta"])
     assert "no single physical value" in xcg["note"] and "another part" in xcg["note"]
     text = part.report(top=len(tab))
-    assert f"Xcg locat (deltas {xcg['deltas'][0]:+.3g} on its 2 pairs: no single physical" in text
+    assert f"Xcg locat (deltas {xcg['deltas'][0]:+.4g} on its 2 pairs: no single physical" in text
     # largest contributor first
     assert list(tab["shift"]) == sorted(tab["shift"], reverse=True)
 
@@ -178,6 +178,11 @@ def test_the_certificate_summary_is_the_intervals(lb):
         text = part.report()
         assert f"{c.n_intervals} intervals cover 0 to infinity" in text
         assert f"beta = {c.beta_max:.4g}" in text
+        assert c.n_at_max == int(np.sum(r.intervals[:, 2] == c.beta_max))
+    mixed = dataclasses.replace(r, intervals=np.array([[0, 1, 0.5], [1, 2, 0.7], [2, np.inf, 0.6]]))
+    c = certificate_summary(mixed)
+    assert (c.n_intervals, c.beta_max, c.beta_max_from, c.beta_max_to) == (3, 0.7, 1, 2)
+    assert c.omega_to == np.inf and "beta = 0.7 on 1 to 2 rad/s" in c.sentence()
     r = lb.parts["pitch"].real
     grid_only = certificate_summary(
         dataclasses.replace(r, intervals=np.zeros((0, 3)), axis_certified=False)
@@ -235,7 +240,7 @@ def test_the_report_states_the_results_numbers(lb):
     assert ("omega = 0" if w == 0 else f"{w:.4g} rad/s") in text
     assert f"closed-loop pole {part.verified_pole.real:.3g}" in text and "verified" in text
     for _, row in tab.head(3).iterrows():
-        assert f"{row['label']} (delta = {row['delta']:+.3g} -> {row['value']:.4g}" in text
+        assert f"{row['label']} (delta = {row['delta']:+.4g} -> {row['value']:.4g}" in text
     assert tab.index[3] not in text and tab["label"].iloc[3] + " (" not in text
     said = text.replace("Shrinking", "shrinking")
     for _, row in sens.iterrows():
