@@ -358,7 +358,7 @@ class RobustnessAnalysis:
 
         from ifl_nb.report import parameter_table
 
-        tabs = []
+        tabs, found = [], set()
         for p in self.parts.values():
             if p.real is None:
                 continue
@@ -367,10 +367,14 @@ class RobustnessAnalysis:
             else:
                 tab = parameter_table(p)
                 have = set(tab.index) | {str(x) for x in tab["label"]}
-                names = [x for x in parameters if str(x).strip() in have or x in have]
+                names = [x for x in parameters if str(x).strip() in have]
+                found.update(names)
                 if not names:
                     continue
             tabs.append(p.sensitivity(names, top=top, shrink=shrink).assign(part=p.name))
+        missing = [x for x in parameters or [] if x not in found]
+        if missing:
+            raise KeyError(f"no analysed part has a pair of {missing}")
         return pd.concat(tabs) if tabs else pd.DataFrame()
 
     def summary(self):

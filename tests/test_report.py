@@ -224,6 +224,8 @@ def test_the_sensitivity_defaults_to_the_largest_contributors(lb):
     assert part.mu_options["certify"] is True
     with pytest.raises(KeyError, match="CL_beta"):
         part.sensitivity(["CL_beta"])  # a lateral parameter
+    with pytest.raises(KeyError, match="no analysed part"):
+        lb.sensitivity(["Cm_alpha_typo"])
 
 
 # ------------------------------------------------------------------------------- (e)
