@@ -327,8 +327,8 @@ class CertificateSummary:
                 f"infinity, the largest bound beta = {self.beta_max:.4g} {where}"
             )
         return (
-            f"certified on the {self.grid_points} frequencies evaluated only (not between "
-            "them; analyse(..., certify=True) covers the whole axis)"
+            f"certified on the {self.grid_points} frequencies evaluated only, not between "
+            "them (analyse(..., certify=True) covers the whole axis)"
         )
 
 
@@ -497,6 +497,8 @@ def _pct(x: float) -> str:
 def _range(lo: float, hi: float) -> str:
     if not np.isfinite(hi):
         return f"at least {_pct(lo)}"
+    if f"{100 * lo:.4g}" == f"{100 * hi:.4g}":
+        return f"{_pct(lo)} (the bounds agree to 4 digits)"
     return f"{100 * lo:.4g}–{_pct(hi)}"
 
 
@@ -520,6 +522,8 @@ def _contributor(row: Any) -> str:
     ds = ", ".join(f"{x:+.4g}" for x in row["deltas"])
     if row["rank"] > 1:
         return f"{name} (deltas {ds} on its {row['rank']} pairs: no single physical value)"
+    if row["note"].startswith("vector"):
+        return f"{name} (delta = {ds} along its variation vector)"
     return f"{name} (delta = {ds})"
 
 
@@ -574,8 +578,16 @@ def part_report(part: Any, top: int = 3, sensitivity_table: pd.DataFrame | None 
         "not robust": "It tolerates only",
         "inconclusive": "It tolerates",
     }[part.verdict]
-    text = f"{head} {words} {_range(lo, hi)} of the stated ranges: every combination within "
-    text += f"{_pct(lo)} of them keeps the closed loop stable ({cert.sentence()})"
+    text = f"{head} {words} {_range(lo, hi)} of the stated ranges: "
+    if cert.certified:
+        text += f"every combination within {_pct(lo)} of them keeps the closed loop stable "
+        text += f"({cert.sentence()})"
+    else:
+        text += (
+            f"no combination within {_pct(lo)} of them destabilises the closed loop at the "
+            f"{cert.grid_points} frequencies evaluated (not proven between them: "
+            "analyse(..., certify=True) covers the whole axis)"
+        )
     if found:
         pole = verified_pole(part)
         where = "inside" if hi <= 1 else "beyond"

@@ -189,6 +189,12 @@ def test_the_certificate_summary_is_the_intervals(lb):
     )
     assert not grid_only.certified and grid_only.n_intervals == 0
     assert f"on the {r.omega.size} frequencies evaluated only" in grid_only.sentence()
+    part = lb.parts["pitch"]
+    text = dataclasses.replace(
+        part, real=dataclasses.replace(r, intervals=np.zeros((0, 3)), axis_certified=False)
+    ).report()
+    assert f"destabilises the closed loop at the {r.omega.size} frequencies evaluated" in text
+    assert "not proven between them" in text and "keeps the closed loop stable" not in text
 
 
 # ------------------------------------------------------------------------------- (d)
@@ -288,6 +294,9 @@ def test_the_report_wording_when_inconclusive_unstable_or_without_delta(lb):
     text = dataclasses.replace(part, real=mid).report()
     assert "INCONCLUSIVE" in text and "tolerates 90–110 %" in text
     assert "lie between the two bounds" in text
+    same = dataclasses.replace(r, margin_upper=r.margin_lower * (1 + 1e-7))
+    text = dataclasses.replace(part, real=same).report()
+    assert f"tolerates {100 * r.margin_lower:.4g} % (the bounds agree to 4 digits)" in text
     none = dataclasses.replace(r, delta=None, delta_blocks=None, margin_upper=np.inf)
     text = dataclasses.replace(part, real=none).report()
     assert f"tolerates at least {100 * r.margin_lower:.4g} %" in text
