@@ -438,11 +438,12 @@ def sensitivity(
     if not 0 < shrink <= 1:
         raise ValueError(f"shrink must be in (0, 1], got {shrink}")
     groups = _groups(part)
+    table = parameter_table(part)
     if parameters is None:
-        keys = list(parameter_table(part).index[: max(int(top), 0)])
+        keys = list(table.index[: max(int(top), 0)])
     else:
         keys = _resolve_parameters(part, list(parameters), groups)
-    labels = {p: str(lab) for p, lab in parameter_table(part)["label"].items()}
+    labels = {p: str(lab) for p, lab in table["label"].items()}
     t11 = part.T11
     a, b, c, d = (np.asarray(x, float) for x in (t11.A, t11.B, t11.C, t11.D))
     base = part.real

@@ -49,10 +49,17 @@ from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import ModuleType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import control as ct
 import numpy as np
+
+if TYPE_CHECKING:
+    from collections.abc import Sequence
+
+    import pandas as pd
+
+    from ifl_nb.report import CertificateSummary
 
 __all__ = [
     "PartResult",
@@ -147,13 +154,13 @@ class PartResult:
         return verdict_of(self.real.robustly_stable)
 
     # ---- the result in the user's words (ifl_nb.report) -------------------------------
-    def pair_deltas(self):
+    def pair_deltas(self) -> pd.DataFrame:
         """The destabilising Δ per pair in the seed's sign (:func:`ifl_nb.report.pair_deltas`)."""
         from ifl_nb.report import pair_deltas
 
         return pair_deltas(self)
 
-    def parameter_table(self):
+    def parameter_table(self) -> pd.DataFrame:
         """The destabilising Δ per physical parameter: δ, the value it implies (dataset
         units), the contribution (:func:`ifl_nb.report.parameter_table`)."""
         from ifl_nb.report import parameter_table
@@ -168,14 +175,16 @@ class PartResult:
 
         return verified_pole(self)
 
-    def certificate(self):
+    def certificate(self) -> CertificateSummary:
         """The real result's whole-axis certificate in a few numbers
         (:class:`ifl_nb.report.CertificateSummary`)."""
         from ifl_nb.report import certificate_summary
 
         return certificate_summary(self.real)
 
-    def sensitivity(self, parameters=None, *, top: int = 3, shrink: float = 0.25):
+    def sensitivity(
+        self, parameters: Sequence[str] | None = None, *, top: int = 3, shrink: float = 0.25
+    ) -> pd.DataFrame:
         """The margin bounds when one parameter's range shrinks by ``shrink`` (one real μ
         analysis per parameter; default the ``top`` largest contributors;
         :func:`ifl_nb.report.sensitivity`)."""
@@ -340,14 +349,16 @@ class RobustnessAnalysis:
         lines += [f"WARNING: {w}" for w in verdict_warnings(self)]
         return "\n".join(lines)
 
-    def parameter_table(self):
+    def parameter_table(self) -> pd.DataFrame:
         """:meth:`PartResult.parameter_table` of every part, with a ``part`` column."""
         import pandas as pd
 
         tabs = [p.parameter_table().assign(part=p.name) for p in self.parts.values() if p.real]
         return pd.concat(tabs) if tabs else pd.DataFrame()
 
-    def sensitivity(self, parameters=None, *, top: int = 3, shrink: float = 0.25):
+    def sensitivity(
+        self, parameters: Sequence[str] | None = None, *, top: int = 3, shrink: float = 0.25
+    ) -> pd.DataFrame:
         """:meth:`PartResult.sensitivity` of every analysed part, with a ``part`` column.
 
         ``parameters`` (keys or short labels) are analysed in each part that holds a pair of
