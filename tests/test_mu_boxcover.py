@@ -135,3 +135,44 @@ def test_certified_margin_interval_is_tight_against_the_referee(n, seed):
     lo = res.bounds[:, 1]
     ok = np.isnan(lo) | (res.bounds[:, 0] >= lo * (1 - 1e-9) - 1e-12)
     assert ok.all()
+
+
+def test_vertex_destabilising_delta_found_on_the_lifting_body_pitch_loop():
+    """Two pitch-loop parameters whose destabilising Δ is a vertex of the box: the grid's
+    lower bounds gave no start near it and the crossing search alone returned a margin of
+    241 against a true 6.345 (found by the report's helper with a dense boundary search)."""
+    import dataclasses
+
+    from ifl_nb.examples import data_path
+    from ifl_nb.examples import lifting_body as lbm
+    from ifl_nb.inp import read_inp
+    from ifl_nb.inp.datasets import AeroCoefficients, MassProperties
+    from ifl_nb.robustness import analyse
+
+    inp = read_inp(data_path("Lifting_Body.Inp"))
+    unc = inp.uncertainties(inp.vehicle(lbm.UNCERTAIN_TITLE).uncertainty_title)
+    aero = AeroCoefficients(cm_q=3 * unc.aero.cm_q, cz_q=unc.aero.cz_q, cl_p=3 * unc.aero.cl_p)
+    unc2 = dataclasses.replace(unc, mass=MassProperties(), aero=aero, surfaces=[])
+    a = analyse(inp.with_uncertainties(unc2), lbm.UNCERTAIN_TITLE, complex_mu=False, certify=True)
+    part = a.parts["pitch"]
+    r = part.real
+    assert part.n_pairs == 2 and r.axis_certified
+    # referee: bisection on the scale of the square's boundary, 721 directions, with the
+    # closed loop's eigenvalues from the test's own formula
+    th = np.linspace(0, 2 * np.pi, 721)
+    sq = np.c_[np.cos(th), np.sin(th)]
+    sq /= np.max(np.abs(sq), axis=1, keepdims=True)
+
+    def unstable_at(k):
+        return any(_alpha(part.T11, k * d) >= 0 for d in sq)
+
+    lo, hi = 1.0, 50.0
+    assert unstable_at(hi) and not unstable_at(lo)
+    for _ in range(30):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if unstable_at(mid) else (mid, hi)
+    assert r.margin_lower <= lo * (1 + 1e-9)
+    assert r.margin_upper <= hi * (1 + 1e-3)  # the vertex Δ (the referee samples the corners)
+    assert r.margin_upper / r.margin_lower - 1 <= 0.01
+    assert abs(r.closed_loop_pole.real) < 1e-6
+    assert r.critical_frequency == pytest.approx(abs(r.closed_loop_pole.imag), rel=1e-9)

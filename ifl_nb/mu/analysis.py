@@ -622,6 +622,8 @@ def robust_stability(
         _refine_peaks(ev, om, bnd, info, st, best, extra, npeaks, opts_grid is not opts)
     if refine and any(bk.kind == REAL for bk in st.blocks):
         _crossing_search(sys, blk, st, om, bnd, info, best, ndirs)
+        if st.all_real and st.square and st.n <= VERTEX_RAYS_MAX:
+            _vertex_rays(sys, st, bnd, best)
     zero = None
     if m0 is not None:
         zero = _zero_frequency(st, m0, om, opts, warm0, best, extra)
@@ -959,6 +961,67 @@ def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> No
                 delta = qq / lam
                 val = 1.0 / block_norms(st, st_pad_delta(st, delta)).max()
                 best.offer_lower(w, val, delta, strict=True)
+
+
+#: pure-real scalar structures up to this many blocks also get the vertex-ray search of
+#: :func:`_vertex_rays` (2**n rays).  Found needed on the lifting body's pitch loop with two
+#: parameters: the grid's lower bounds gave no start near the vertex Δ that destabilises it
+#: at 6.345 (pole at ±5.90j); the crossing search returned a margin of 241.
+VERTEX_RAYS_MAX = 6
+
+
+def _vertex_rays(sys, st, bnd, best: _Best, nscan: int = 48) -> None:
+    """Frequency-free lower bound along the vertices of the real box: for every sign pattern
+    ``v`` the smallest scale ``t`` at which the loop closed with ``Δ = t diag(v)`` has a pole
+    on the imaginary axis (a scan of ``t`` over a geometric grid from half the margin the
+    grid's D,G bounds suggest, then bisection); a found Δ is verified by its poles."""
+    import itertools
+
+    top = float(np.nanmax(bnd[:, 0]))
+    if not np.isfinite(top) or top <= 0:
+        return
+    n = st.n
+    t_lo = 0.5 / top
+    t_hi = 1.0 / best.lo_v if best.lo_v > 0 else 1e3 / top
+
+    def abscissa(t, v):
+        poles = closed_loop_poles(sys, np.diag(t * v))
+        return float(np.max(poles.real)) if poles.size else -np.inf
+
+    with threadpool_limits(limits=1, user_api="blas"):
+        for signs in itertools.product((1.0, -1.0), repeat=n):
+            v = np.array(signs)
+            ts = np.geomspace(t_lo, t_hi, nscan)
+            prev = 0.0
+            for t in ts:
+                try:
+                    unstable = abscissa(t, v) >= 0
+                except np.linalg.LinAlgError:  # I - DΔ singular: an infinite pole
+                    unstable = True
+                if not unstable:
+                    prev = t
+                    continue
+                lo, hi = prev, t
+                for _ in range(60):
+                    mid = 0.5 * (lo + hi)
+                    try:
+                        bad = abscissa(mid, v) >= 0
+                    except np.linalg.LinAlgError:
+                        bad = True
+                    lo, hi = (lo, mid) if bad else (mid, hi)
+                    if hi - lo <= 1e-12 * hi:
+                        break
+                try:
+                    poles = closed_loop_poles(sys, np.diag(hi * v))
+                except np.linalg.LinAlgError:
+                    break
+                k = int(np.argmax(poles.real))
+                if abs(poles[k].real) > 1e-6 * max(1.0, abs(poles[k])):
+                    break  # not a crossing through the axis (a pole through infinity)
+                delta = np.diag(hi * v).astype(complex)
+                best.offer_lower(abs(float(poles[k].imag)), 1.0 / hi, delta, strict=True)
+                t_hi = min(t_hi, hi)
+                break
 
 
 def _zero_frequency(st, m0, om, opts, warm0, best: _Best, extra: _Extra):
