@@ -90,16 +90,16 @@ class BranchResult:
     delta: np.ndarray | None = field(default=None, repr=False)
 
 
-def _real_blocks(st: BlockStructure):
+def real_blocks(st: BlockStructure):
     return [b for b in st.blocks if b.kind == REAL]
 
 
-def _box_matrices(st: BlockStructure, m: np.ndarray, beta: float, centre, radius):
+def box_matrices(st: BlockStructure, m: np.ndarray, beta: float, centre, radius):
     """``(I - M C)``, ``(I - M C)⁻¹ M`` and the diagonal of R for one box (padded M)."""
     n = st.n
     cdiag = np.zeros(n)
     rdiag = np.full(n, 1.0 / beta)
-    for k, b in enumerate(_real_blocks(st)):
+    for k, b in enumerate(real_blocks(st)):
         cdiag[b.sl] = centre[k]
         rdiag[b.sl] = radius[k]
     a = np.eye(n) - m * cdiag[None, :]
@@ -112,7 +112,7 @@ def check_leaf(st: BlockStructure, m: np.ndarray, beta: float, leaf: Leaf) -> bo
     Rebuilds ``M'`` for the box and checks the D,G inequality at level 1 with
     :func:`ifl_nb.mu.upper.check_lmi`, and that ``I - M C`` is well conditioned.
     """
-    a, n_mat, rdiag = _box_matrices(st, m, beta, leaf.centre, leaf.radius)
+    a, n_mat, rdiag = box_matrices(st, m, beta, leaf.centre, leaf.radius)
     if np.linalg.cond(a) > COND_MAX:
         return False
     _, ok = check_lmi(n_mat * rdiag[None, :], leaf.d, leaf.g, 1.0)
@@ -140,7 +140,7 @@ def _sensitivity(st, n_mat, rdiag, d, g, nreal):
     t2 = (v.conj() @ g @ n_mat) * v
     per_col = 2.0 * t1.real - 2.0 * t2.imag
     out = np.empty(nreal)
-    for k, b in enumerate(_real_blocks(st)):
+    for k, b in enumerate(real_blocks(st)):
         out[k] = rdiag[b.offset] * per_col[b.sl].sum()
     return out
 
@@ -149,11 +149,11 @@ def _delta_of(st: BlockStructure, centre, dprime, radius=None, beta=None):
     """Padded Δ = C + R Δ' of a box (Δ' None: the centre itself)."""
     n = st.n
     delta = np.zeros((n, n), complex)
-    for k, b in enumerate(_real_blocks(st)):
+    for k, b in enumerate(real_blocks(st)):
         delta[b.sl, b.sl] = centre[k] * np.eye(b.size)
     if dprime is not None:
         rdiag = np.full(n, 1.0 / beta)
-        for k, b in enumerate(_real_blocks(st)):
+        for k, b in enumerate(real_blocks(st)):
             rdiag[b.sl] = radius[k]
         delta = delta + rdiag[:, None] * dprime
     return delta
@@ -235,7 +235,7 @@ def prove_upper(
     """
     if beta <= 0:
         raise ValueError("prove_upper: beta must be positive")
-    reals = _real_blocks(st)
+    reals = real_blocks(st)
     nreal = len(reals)
     sc = Scalings(st)
     rad0 = np.full(nreal, 1.0 / beta)
@@ -254,7 +254,7 @@ def prove_upper(
         if nodes > max_nodes:
             return BranchResult(False, beta, "budget", nodes - 1, solves, leaves)
         try:
-            a, n_mat, rdiag = _box_matrices(st, m, beta, centre, radius)
+            a, n_mat, rdiag = box_matrices(st, m, beta, centre, radius)
         except np.linalg.LinAlgError:
             return BranchResult(
                 False, beta, "singular", nodes, solves, leaves, _delta_of(st, centre, None)

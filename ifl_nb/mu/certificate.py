@@ -342,7 +342,7 @@ def box_proof(
     (budget, a destabilising Δ found: ``result.delta``), or a leaf's centre loop is not
     stable.  ``st`` must be square (no padding), with real blocks.
     """
-    from .branch import _box_matrices, _real_blocks, prove_upper
+    from .branch import box_matrices, prove_upper, real_blocks
 
     m = response(abcd, np.array([omega]))[0]
     boxes = start.boxes if start is not None and start.claim == claim else None
@@ -352,13 +352,13 @@ def box_proof(
     if not res.proven:
         return None, res
     n = st.n
-    reals = _real_blocks(st)
+    reals = real_blocks(st)
     proof = BoxProof(
         float(omega), float(claim), float(claim) / (1.0 + tol), nodes=res.nodes, boxes=res.leaves
     )
     for leaf in res.leaves:
         cdiag = np.zeros(n)
-        _, _, rdiag = _box_matrices(st, m, claim, leaf.centre, leaf.radius)
+        _, _, rdiag = box_matrices(st, m, claim, leaf.centre, leaf.radius)
         for k, b in enumerate(reals):
             cdiag[b.sl] = leaf.centre[k]
         real = box_realisation(abcd, cdiag, rdiag)

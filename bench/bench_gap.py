@@ -1,0 +1,92 @@
+"""Margin-interval width of the whole-axis certificate on small pure-real problems.
+
+For seeded random modal LFTs (``ifl_nb.mu.problems.random_modal_lft(n, 5, seed)``: 10
+states, ``n`` real scalar parameters, damping 0.5-3 %) the certified analysis is run with
+the D,G covering alone (``certify=True``) and with branch and bound in the covering
+(``certify_bnb=True``), both with ``cert_tol=5e-3`` on a 40-point starting grid.  Printed per
+problem: the margin interval ``[1/μ_upper, 1/μ_lower]`` of each, its width, the wall time,
+and a referee's smallest destabilising scale (a frequency-free search along rays of the
+parameter box: every vertex and random points of its surface, bisection on the scale with
+the closed loop's eigenvalues).  The referee is an upper estimate of the true margin (it
+samples the box), so ``margin_lower <= referee`` must hold and ``margin_upper`` should not be
+far above it.
+
+Usage: python bench/bench_gap.py [--sizes 2 3 4 6] [--seeds 1 2 3] [--samples 400]
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import time
+
+import numpy as np
+
+from ifl_nb.mu import robust_stability
+from ifl_nb.mu.analysis import default_grid
+from ifl_nb.mu.problems import random_modal_lft
+
+
+def referee(sys, n: int, samples: int, seed: int = 0) -> float:
+    a, b, c, d = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
+
+    def unstable(delta):
+        dd = np.diag(delta)
+        acl = a + b @ dd @ np.linalg.solve(np.eye(n) - d @ dd, c)
+        return np.max(np.linalg.eigvals(acl).real) >= 0
+
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(-1, 1, (samples, n))
+    pts[np.arange(samples), rng.integers(0, n, samples)] = rng.choice([-1.0, 1.0], samples)
+    pts = np.vstack([np.array(list(itertools.product([-1.0, 1.0], repeat=n))), pts])
+    best = np.inf
+    for p in pts:
+        prev = 0.0
+        for t in np.geomspace(0.5, 200, 160):
+            if t >= best:
+                break
+            if unstable(t * p):
+                lo, hi = prev, t
+                for _ in range(40):
+                    mid = 0.5 * (lo + hi)
+                    lo, hi = (lo, mid) if unstable(mid * p) else (mid, hi)
+                best = hi
+                break
+            prev = t
+    return best
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", type=int, nargs="+", default=[2, 3, 4, 6])
+    ap.add_argument("--seeds", type=int, nargs="+", default=[1, 2, 3])
+    ap.add_argument("--samples", type=int, default=400)
+    args = ap.parse_args(argv)
+    print(
+        "| n, seed | D,G covering: margin | width | time | with branch and bound: margin "
+        "| width | time | referee |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
+    for n in args.sizes:
+        for seed in args.seeds:
+            sys = random_modal_lft(n, 5, seed=seed)
+            blk = [[-1, 0]] * n
+            om = default_grid(sys, 40)
+            row = [f"{n}, {seed}"]
+            for bnb in (False, True):
+                t = time.perf_counter()
+                r = robust_stability(sys, blk, om, certify=True, certify_bnb=bnb, cert_tol=5e-3)
+                el = time.perf_counter() - t
+                width = 100 * (r.margin_upper / r.margin_lower - 1)
+                tag = "" if r.axis_certified else " (not certified)"
+                row += [
+                    f"[{r.margin_lower:.4f}, {r.margin_upper:.4f}]{tag}",
+                    f"{width:.2f} %",
+                    f"{el:.1f} s",
+                ]
+            row.append(f"{referee(sys, n, args.samples):.4f}")
+            print("| " + " | ".join(row) + " |", flush=True)
+
+
+if __name__ == "__main__":
+    main()
