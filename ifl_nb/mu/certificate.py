@@ -56,6 +56,15 @@ LEVEL_MARGIN = 1e-5
 BOX_LEAF_LEVEL = 0.8
 
 
+#: the covering raises its target by max(tol, STALL_RAISE) after STALL_POINTS consecutive
+#: new frequencies whose intervals each advance the covering by less than STALL_WIDTH·ω.
+#: Measured on a 3-parameter modal problem (damping 0.5 %, cert_tol 5e-3): the 300-point
+#: budget was spent on 7 % of one mode's flank, intervals ~2e-4·ω wide.
+STALL_POINTS = 12
+STALL_WIDTH = 2e-3
+STALL_RAISE = 0.02
+
+
 @dataclass
 class Scaling:
     """One D,G scaling and the normalised realisation it gives (see the module docstring).
@@ -479,6 +488,7 @@ def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
         claim(pending.pop(0))
     solved_new = 0
     kappa = 1.5
+    stall = 0
     while True:
         gap = _first_gap(done)
         if gap is None:
@@ -501,6 +511,12 @@ def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
         claim(sc)
         # step control: longer steps while the new intervals reach back to the gap's start
         kappa = min(kappa * 1.3, 4.0) if sc.lo < x else max(kappa * 0.5, 0.2)
+        # a steep flank of a lightly damped mode: a fixed scaling holds on ~slack·ζ·ω only;
+        # when the covering creeps, buy slack (a looser bound) rather than spend the budget
+        stall = stall + 1 if sc.hi - max(sc.lo, x) < STALL_WIDTH * w else 0
+        if stall >= STALL_POINTS:
+            target *= 1.0 + max(tol, STALL_RAISE)
+            stall = 0
     tiles, owners = _tiles(done)
     certified = tiles is not None
     if not certified:
