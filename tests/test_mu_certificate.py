@@ -138,6 +138,19 @@ def test_each_interval_claim_holds_at_random_interior_frequencies(case, sharp):
         if lo > 0:
             ws = np.concatenate([ws, np.exp(rng.uniform(np.log(lo), np.log(top), 40))])
         ws = ws[(ws >= lo) & (ws <= top)]
+        if dl is None:  # a tile proven by branch and bound: every box, from M directly
+            m = freqresp((sharp.A, sharp.B, sharp.C, sharp.D), ws, method="direct")
+            for leaf in g:
+                eye = np.eye(m.shape[1])
+                mp = np.linalg.solve(eye - m * leaf.centre[None, None, :], m)
+                mp = mp * leaf.radius[None, None, :]
+                mh = np.conj(np.swapaxes(mp, 1, 2))
+                gm = leaf.g[None] @ mp
+                phi = mh @ leaf.d[None] @ mp + 1j * (gm - np.conj(np.swapaxes(gm, 1, 2)))
+                phi = 0.5 * (phi + np.conj(np.swapaxes(phi, 1, 2))) - leaf.d[None]
+                assert np.all(np.linalg.eigvalsh(phi)[:, -1] < 0), (lo, hi, beta)
+            assert np.all(exact_mu(sharp, ws, real) <= beta * (1 + 1e-9))
+            continue
         assert np.all(phi_max(sharp, ws, dl, dr, g, beta) < 0), (lo, hi, beta)
         # and the claim is sound against the truth
         assert np.all(exact_mu(sharp, ws, real) <= beta * (1 + 1e-9))
@@ -145,6 +158,14 @@ def test_each_interval_claim_holds_at_random_interior_frequencies(case, sharp):
     lo, hi, beta = res.intervals[-1]
     _, dl, dr, g = res.interval_scalings[-1]
     dm = np.asarray(sharp.D, complex)
+    if dl is None:  # boxes: (I - D C)⁻¹ D R for each
+        for leaf in g:
+            mp = np.linalg.solve(np.eye(len(dm)) - dm * leaf.centre[None, :], dm)
+            mp = mp * leaf.radius[None, :]
+            gd = leaf.g @ mp
+            phi = mp.conj().T @ leaf.d @ mp + 1j * (gd - gd.conj().T) - leaf.d
+            assert np.linalg.eigvalsh(0.5 * (phi + phi.conj().T))[-1] < 0
+        return
     gd = g @ dm
     phi = dm.conj().T @ dl @ dm + 1j * (gd - gd.conj().T) - beta**2 * dr
     assert np.linalg.eigvalsh(phi)[-1] < 0

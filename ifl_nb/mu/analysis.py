@@ -84,7 +84,9 @@ class RobustStabilityResult:
     interval_scalings : list
         Per tile, ``(ω, dl, dr, g)``: the frequency where its scaling was solved and the
         scaling, which satisfies ``Mᴴ dl M + j(g M - Mᴴ gᴴ) - β² dr ≺ 0`` on the whole tile
-        (M = T11(jω), β the tile's).
+        (M = T11(jω), β the tile's).  A tile proven by branch and bound (``certify_bnb``)
+        has ``(ω, None, None, leaves)`` instead: boxes of the real blocks that tile
+        ``|δ| ≤ 1/β``, each with its own (D, G) (see ``_tile_scaling``).
 
     The destabilising perturbation in the seed's loop convention ``w_p = -Δ z_p`` is
     :attr:`seed_delta` (``-delta``): close it with :meth:`ifl_nb.ifl.UncertainPlant.close`
@@ -489,7 +491,7 @@ def robust_stability(
     certify: bool = False,
     cert_tol: float = 1e-2,
     cert_max_points: int = 300,
-    certify_bnb: bool = False,
+    certify_bnb: bool | None = None,
     cert_bnb_nodes: int = 300,
     on_point=None,
 ) -> RobustStabilityResult:
@@ -547,7 +549,7 @@ def robust_stability(
         (larger: wider intervals, fewer frequencies, a looser bound).
     cert_max_points : int
         Budget of new frequencies of the covering (``axis_certified`` False when spent).
-    certify_bnb : bool
+    certify_bnb : bool or None
         With ``certify``, on square structures with real blocks: aim the covering at the
         best lower bound × (1 + ``cert_tol``) instead of the grid's D,G peak, and prove a
         new frequency whose D,G bound is above the covering's bound by branch and bound on
@@ -557,7 +559,9 @@ def robust_stability(
         parameters near lightly damped modes can lie several times above μ (a 3-parameter
         modal problem: 0.205 against 0.037 at 0.11 rad/s): this closes that gap for every
         frequency.  ``mu_upper`` is then the covering's bound, and the upper bounds in
-        ``bounds`` are the tiles' where lower.
+        ``bounds`` are the tiles' where lower.  None (default): on for structures with at
+        most ``BNB_AUTO_BLOCKS`` real blocks (``bench/bench_gap.py``: margin intervals of
+        0.5 % where the D,G covering alone gave 36-144 %, at 1-7x its time).
     cert_bnb_nodes : int
         Box budget of each frequency's branch and bound in ``certify_bnb``.
     on_point : callable, optional
@@ -629,7 +633,10 @@ def robust_stability(
         zero = _zero_frequency(st, m0, om, opts, warm0, best, extra)
     cov = None
     if cert:
-        box = cert_bnb_nodes if certify_bnb and st.square and not st.all_complex else None
+        nreal = sum(bk.kind == REAL for bk in st.blocks)
+        if certify_bnb is None:
+            certify_bnb = 0 < nreal <= BNB_AUTO_BLOCKS
+        box = cert_bnb_nodes if certify_bnb and st.square and nreal else None
         abcd = (a, b, c, d)
         cov = _certify_axis(
             st, abcd, om, bnd, info, zero, ev, best, extra, cert_tol, cert_max_points, box
@@ -771,12 +778,13 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
 
 def _tile_scaling(p) -> tuple:
     """``(ω, dl, dr, g)`` of a tile's D,G scaling; ``(ω, None, None, leaves)`` for a tile
-    proven by branch and bound (``leaves``: per box ``(centre, radius, realisation,
-    Scaling)``)."""
+    proven by branch and bound (``leaves``: :class:`ifl_nb.mu.branch.Leaf` boxes of the
+    real blocks, in units of Δ (centre ``C``, half-widths ``R``), each with ``(D, G)``
+    satisfying the D,G inequality at level 1 for ``(I - M C)⁻¹ M R`` on the whole tile)."""
     from .certificate import BoxProof
 
     if isinstance(p, BoxProof):
-        return (p.omega, None, None, p.leaves)
+        return (p.omega, None, None, p.boxes)
     return (p.omega, *p.raw)
 
 
@@ -962,6 +970,10 @@ def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> No
                 val = 1.0 / block_norms(st, st_pad_delta(st, delta)).max()
                 best.offer_lower(w, val, delta, strict=True)
 
+
+#: structures with at most this many real blocks get the branch and bound in the whole-axis
+#: certificate by default (``certify_bnb=None``)
+BNB_AUTO_BLOCKS = 6
 
 #: pure-real scalar structures up to this many blocks also get the vertex-ray search of
 #: :func:`_vertex_rays` (2**n rays).  Found needed on the lifting body's pitch loop with two
