@@ -65,3 +65,26 @@ def test_newton_reaches_complex_mu_of_three_blocks():
     bnd, _ = mussv(m, [[1, 0]] * 3)
     assert abs(newton_value - bnd[0]) <= 1e-6 * bnd[0]
     assert abs(bnd[0] - bnd[1]) <= 1e-6 * bnd[0]
+
+
+def test_newton_option_on_a_small_structure():
+    """``MussvOptions(newton=True)`` on 3 blocks (where L-BFGS-B is the default): every value
+    a certified bound (its own scalings satisfy the D,G inequality), close to L-BFGS-B's;
+    a value other than True/False/None is refused."""
+    from ifl_nb.frequency import freqresp
+    from ifl_nb.mu import MussvOptions, mussv
+    from ifl_nb.mu.problems import random_modal_lft
+    from ifl_nb.mu.upper import check_lmi
+
+    sys = random_modal_lft(3, 5, seed=1)
+    w = np.logspace(-1.5, 2, 25)
+    blk = [[-1, 0]] * 3
+    fast, info = mussv(sys, blk, omega=w, opts=MussvOptions(newton=True, lower=False))
+    ref, _ = mussv(sys, blk, omega=w, opts=MussvOptions(newton=False, lower=False))
+    m = freqresp(sys, w)
+    for k in range(w.size):
+        assert check_lmi(m[k], info.dl[k], info.g[k], (fast[k, 0] * (1 + 1e-9)) ** 2)[1]
+    assert np.all(fast[:, 0] <= ref[:, 0] * 1.05)
+    assert np.max(fast[:, 0]) == pytest.approx(np.max(ref[:, 0]), rel=5e-3)
+    with pytest.raises(ValueError, match="newton"):
+        MussvOptions(newton="yes")

@@ -46,6 +46,13 @@ class MussvOptions:
         default) runs in the calling process; 0 uses every available core.  Worth it only
         for long sweeps of large structures (process start-up and data transfer cost
         ~0.1 s).
+    newton : bool or None
+        Scalar structures: Newton's method for the D,G bound (True) or L-BFGS-B (False);
+        None: by size (Newton above ``ifl_nb.mu.upper.NEWTON_MIN_N`` blocks).  Up to that
+        size, a warm-started frequency is solved from the warm start and from the Perron
+        start and the better is kept, with either method.  Newton there is 5-8x quicker
+        than L-BFGS-B but not as tight: on 3-block problems up to 2.5 % above it at some
+        frequencies (0.13-0.34 % on random modal problems), so it is not the default.
     """
 
     upper: bool = True
@@ -56,8 +63,13 @@ class MussvOptions:
     seed: int = 0
     warm_start: bool = True
     workers: int = 1
+    newton: bool | None = None
 
     def __post_init__(self) -> None:
+        if self.newton is not None and not isinstance(self.newton, bool):
+            raise ValueError(
+                f"MussvOptions: newton must be True, False or None, got {self.newton!r}"
+            )
         if not self.upper and not self.lower:
             raise ValueError("MussvOptions: upper and lower are both False: nothing to compute")
         acc = float(self.accuracy)
@@ -349,6 +361,7 @@ def mussv_stack(
                 p_prev if opts.warm_start else None,
                 maxiter=opts.maxiter,
                 accuracy=opts.accuracy,
+                newton=opts.newton,
             )
             bounds[k, 0] = ur.bound
             dall[k], gall[k] = ur.d, ur.g

@@ -407,11 +407,14 @@ def upper_bound(
     # Newton (scalar structures, n > NEWTON_MIN_N); L-BFGS-B on small problems, where it is
     # cheap and follows optima at infinity (growing G entries) more reliably
     use_newton = sc.simple and (sc.n > NEWTON_MIN_N if newton is None else newton)
-    if warm and not use_newton and sc.has_g:
+    if warm and sc.has_g and sc.n <= NEWTON_MIN_N and target is None:
         # small problems: solve from the neighbour's optimum AND from the Perron start and
         # keep the better (cheap here; a warm start alone can leave L-BFGS-B at a stall
-        # point whose value is well above the optimum, e.g. 52.1 instead of 45.2)
-        cold = upper_bound(sc, m, None, maxiter=maxiter, accuracy=accuracy, taus=taus)
+        # point whose value is well above the optimum, e.g. 52.1 instead of 45.2, and
+        # Newton up to 3.6 % above it on a 3-block modal problem, 0.13 % from both starts)
+        cold = upper_bound(
+            sc, m, None, maxiter=maxiter, accuracy=accuracy, taus=taus, newton=newton
+        )
         hot = _upper_from(sc, m, mn, scale, p, True, maxiter, taus, use_newton)
         best = hot if hot.bound <= cold.bound else cold
         best.iterations = hot.iterations + cold.iterations
