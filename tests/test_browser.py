@@ -363,3 +363,81 @@ def test_cmg_file_opens_with_whole_labels_and_a_fixed_flex_header(tmp_path):
                 assert page.evaluate(CLIPPED_JS) == []
             finally:
                 browser.close()
+
+
+LB_FILE = ROOT / "data" / "Lifting_Body.Inp"
+LB = "Lifting-Body at Mach 0.8, Alpha 20, Qbar 400, h=3000 (ft) with 35 Uncertainties"
+LB_SET = "Uncertainties at Mach=0.8, Alpha=20"
+#: The second cell: the kernel's clock and whether the dialog's Run is still working.
+MARKER_CELL = (
+    "import time\n"
+    "print(f'marker {time.strftime(\"%H:%M:%S\")} '\n"
+    "      f'run working: {dlg.job is not None and dlg.job.running}')"
+)
+
+
+def test_a_cell_executes_during_a_run_in_jupyterlab(tmp_path):
+    """JupyterLab, the lifting body's dialog in the first cell: Run, then the second cell
+    run while the Run works prints its marker before the verdict line appears."""
+    sync_playwright = _requirements()
+    from browserlab import (
+        cell_output,
+        dialog_cell,
+        jupyterlab,
+        run_cell,
+        wait_kernel_idle,
+        write_notebook,
+    )
+
+    inp = tmp_path / "Lifting_Body.Inp"
+    shutil.copyfile(LB_FILE, inp)
+    write_notebook(tmp_path / "run.ipynb", dialog_cell(inp, LB, LB_SET), MARKER_CELL)
+    with jupyterlab(tmp_path) as lab, sync_playwright() as pw:
+        browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
+        try:
+            page = browser.new_page(viewport={"width": 1200, "height": 1000})
+            t0 = time.perf_counter()
+            page.goto(lab.notebook_url("run.ipynb"), timeout=120_000)
+            page.wait_for_selector(".jp-Notebook .jp-Cell .jp-InputPrompt", timeout=120_000)
+            wait_kernel_idle(page, lab)
+            t_lab = time.perf_counter() - t0
+            t1 = time.perf_counter()
+            run_cell(page, 0)
+            dlg = ".jp-Notebook .ifl-dialog"
+            page.wait_for_selector(f"{dlg} .ifl-variation input", timeout=120_000)
+            t_open = time.perf_counter() - t1
+            t_run = time.perf_counter()
+            page.click(f"{dlg} .ifl-run")
+            page.wait_for_selector(f"{dlg} .ifl-cancel", state="visible", timeout=30_000)
+            assert page.inner_text(f"{dlg} .ifl-verdict") == ""
+            run_cell(page, 1)  # while the Run works
+            seen = page.wait_for_function(
+                f"""() => {{
+                  const cells = document.querySelectorAll('.jp-Notebook .jp-Cell');
+                  const out = cells[1].querySelector('.jp-OutputArea').innerText;
+                  if (!out.includes('marker')) return null;
+                  const cancel = document.querySelector('{dlg} .ifl-cancel');
+                  const verdict = document.querySelector('{dlg} .ifl-verdict').innerText;
+                  return {{out: out, running: !!cancel.offsetParent, verdict: verdict}};
+                }}""",
+                timeout=120_000,
+            ).json_value()
+            t_marker = time.perf_counter() - t_run
+            # the cell ran in the kernel while the Run worked: it says so, and the page
+            # still shows the Run going (Cancel shown, no verdict line yet)
+            assert "run working: True" in seen["out"], seen
+            assert seen["running"] and seen["verdict"] == "", seen
+            page.wait_for_selector(f"{dlg} img.ifl-plot-mu", state="visible", timeout=300_000)
+            t_mu = time.perf_counter() - t_run
+            _wait_text(page, f"{dlg} .ifl-verdict", "real mu in [", timeout=600_000)
+            t_verdict = time.perf_counter() - t_run
+            verdict = page.inner_text(f"{dlg} .ifl-verdict")
+            assert "stability margin in [" in verdict, verdict
+            assert "marker" in cell_output(page, 1)
+            print(
+                f"\nJupyterLab, lifting body: notebook ready {t_lab:.1f} s, dialog shown "
+                f"{t_open:.1f} s after running its cell; after Run: marker cell's output "
+                f"{t_marker:.1f} s, first mu chart {t_mu:.1f} s, verdict {t_verdict:.1f} s"
+            )
+        finally:
+            browser.close()
