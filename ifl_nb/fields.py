@@ -11,6 +11,28 @@ them is here).
 Field paths are tuples from a dataset root, e.g. ``("mass", "ixx")``,
 ``("wheels", 1, "spin_axis", 0)``: :func:`value_at`, :func:`with_value` (a copy of the
 objects on the path only) and :func:`assign` (in place) read and write them.
+
+Units of the rate derivatives
+-----------------------------
+Static derivatives (``Cm_alpha``, ``Cy_beta``, the surfaces' ``Cm_delta`` ...) are per
+degree.  The rate derivatives (``Ca_q``, ``Cz_q``, ``Cm_q``; ``Cy_p``, ``Cl_p``, ``Cn_p``;
+``Cy_r``, ``Cl_r``, ``Cn_r``), the α-dot and β-dot derivatives and the surfaces'
+deflection-rate derivatives are per radian of the non-dimensional rate: ``q c/2V``,
+``p b/2V``, ``r b/2V``, ``α̇ c/2V``, ``β̇ b/2V``, ``δ̇ c/2V`` (axial, normal, pitch) or
+``δ̇ b/2V`` (side, roll, yaw), the standard aeronautical definition and what the model
+builds (:data:`ifl_nb.vehicle.loads.AERO_DERIVATIVES`, ``docs/equations.md``).  Their
+units below say so (:data:`RATE_UNITS`).
+
+The seed labels them otherwise: every aero line of its data files carries one "(1/deg)"
+for the whole line, and its dialog shows "(1/deg/sec)" beside ``C_{m_q}``, ``C_{l_p}``,
+``C_{n_r}`` and the β-dot/α-dot terms.  Taken literally, neither fits the seed's own numbers.
+Isolated on the lifting body (``Cm_q = -0.5``, q̄ = 400 psf, S = 300 ft², c = 30 ft,
+V = 700 ft/s, Iyy = 30000 slug-ft²), the model's ∂q̇/∂q due to ``Cm_q`` alone is
+-1.29 1/s = q̄ S c Cm_q (c/2V)/Iyy, with a short-period pair at -0.82 ± 1.05j; read as
+per deg/sec the same number gives -3438 1/s (a pole at -3400 rad/s), per rad/sec -60 1/s,
+per degree of q c/2V -74 1/s.  Only the non-dimensional per-radian reading gives textbook
+magnitudes (``Cl_p = -0.3``, ``Cn_r = -0.49``, ``Cz_q = -5`` per rad of the scaled rate),
+so the seed's labels are taken as a heading, not as the unit of these entries.
 """
 
 from __future__ import annotations
@@ -21,6 +43,7 @@ from typing import Any
 
 __all__ = [
     "FIELDS",
+    "RATE_UNITS",
     "FieldSpec",
     "assign",
     "dialog_rows",
@@ -30,6 +53,21 @@ __all__ = [
     "value_at",
     "with_value",
 ]
+
+
+#: Unit of a rate derivative, by the non-dimensional rate it multiplies (module docstring)
+RATE_UNITS: dict[str, str] = {
+    "q": "1/rad of qc/2V",
+    "p": "1/rad of pb/2V",
+    "r": "1/rad of rb/2V",
+    "alpha_dot": "1/rad of alpha-dot c/2V",
+    "beta_dot": "1/rad of beta-dot b/2V",
+    "delta_dot c": "1/rad of delta-dot c/2V",
+    "delta_dot b": "1/rad of delta-dot b/2V",
+}
+_Q, _P, _R = RATE_UNITS["q"], RATE_UNITS["p"], RATE_UNITS["r"]
+_AD, _BD = RATE_UNITS["alpha_dot"], RATE_UNITS["beta_dot"]
+_DDC, _DDB = RATE_UNITS["delta_dot c"], RATE_UNITS["delta_dot b"]
 
 
 @dataclass(frozen=True)
@@ -158,22 +196,22 @@ FIELDS: tuple[FieldSpec, ...] = (
         15,
     ),
     _f("aero", "dca_dh", "Aero Force Coeffs", "Partial Ca / Partial H", "1/ft", "", "Ca_h ", 16),
-    _f("aero", "ca_alfdot", "Aero Force Coeffs", "Ca_alpha-dot", "1/rad", "", "Ca_adot ", 17),
-    _f("aero", "ca_q", "Aero Force Coeffs", "Ca_q", "1/rad", "", "Ca_q ", 18),
+    _f("aero", "ca_alfdot", "Aero Force Coeffs", "Ca_alpha-dot", _AD, "", "Ca_adot ", 17),
+    _f("aero", "ca_q", "Aero Force Coeffs", "Ca_q", _Q, "", "Ca_q ", 18),
     _f("aero", "ca_bet", "Aero Force Coeffs", "Ca_beta", "1/deg", "", "Ca_beta ", 19),
     _f("aero", "cyo", "Aero Force Coeffs", "Cy0 (along Y)", "-", "", "CY_0 ", 20),
     _f("aero", "cy_bet", "Aero Force Coeffs", "Cy_beta", "1/deg", "", "Cy_beta ", 5),
-    _f("aero", "cy_r", "Aero Force Coeffs", "Cy_r", "1/rad", "", "Cy_r ", 21),
+    _f("aero", "cy_r", "Aero Force Coeffs", "Cy_r", _R, "", "Cy_r ", 21),
     _f("aero", "cy_alf", "Aero Force Coeffs", "Cy_alpha", "1/deg", "", "Cy_alfa ", 22),
-    _f("aero", "cy_p", "Aero Force Coeffs", "Cy_p", "1/rad", "", "Cy_p ", 23),
-    _f("aero", "cy_betdot", "Aero Force Coeffs", "Cy_beta-dot", "1/rad", "", "Cy_bdot ", 24),
+    _f("aero", "cy_p", "Aero Force Coeffs", "Cy_p", _P, "", "Cy_p ", 23),
+    _f("aero", "cy_betdot", "Aero Force Coeffs", "Cy_beta-dot", _BD, "", "Cy_bdot ", 24),
     _f("aero", "cy_v", "Aero Force Coeffs", "Cy_V", "1/(ft/sec)", "", "Cy_V ", 25),
     _f("aero", "czo", "Aero Force Coeffs", "Cz0 (along Z)", "-", "", "CZ_0 ", 7),
     _f("aero", "cz_alf", "Aero Force Coeffs", "Cz_alpha", "1/deg", "", "Cz_alpha ", 4),
-    _f("aero", "cz_q", "Aero Force Coeffs", "Cz_q", "1/rad", "", "Cz_q ", 9),
+    _f("aero", "cz_q", "Aero Force Coeffs", "Cz_q", _Q, "", "Cz_q ", 9),
     _f("aero", "cz_bet", "Aero Force Coeffs", "Cz_beta", "1/deg", "", "Cz_beta ", 26),
     _f("aero", "dcz_dh", "Aero Force Coeffs", "Partial Cz / Partial H", "1/ft", "", "Cz_h ", 27),
-    _f("aero", "cz_alfdot", "Aero Force Coeffs", "Cz_alpha-dot", "1/rad", "", "Cz_adot ", 28),
+    _f("aero", "cz_alfdot", "Aero Force Coeffs", "Cz_alpha-dot", _AD, "", "Cz_adot ", 28),
     _f(
         "aero",
         "dcz_dv",
@@ -186,15 +224,15 @@ FIELDS: tuple[FieldSpec, ...] = (
     ),
     _f("aero", "clo", "Aero Moment Coeffs", "Cl0 (roll, at nominal beta)", "-", "", "CL_0 ", 30),
     _f("aero", "cl_beta", "Aero Moment Coeffs", "Cl_beta", "1/deg", "", "CL_beta ", 0),
-    _f("aero", "cl_betdot", "Aero Moment Coeffs", "Cl_beta-dot", "1/rad", "", "CL_bdot ", 31),
-    _f("aero", "cl_p", "Aero Moment Coeffs", "Cl_p", "1/rad", "", "CL_p ", 12),
-    _f("aero", "cl_r", "Aero Moment Coeffs", "Cl_r", "1/rad", "", "CL_r ", 13),
+    _f("aero", "cl_betdot", "Aero Moment Coeffs", "Cl_beta-dot", _BD, "", "CL_bdot ", 31),
+    _f("aero", "cl_p", "Aero Moment Coeffs", "Cl_p", _P, "", "CL_p ", 12),
+    _f("aero", "cl_r", "Aero Moment Coeffs", "Cl_r", _R, "", "CL_r ", 13),
     _f("aero", "cl_alfa", "Aero Moment Coeffs", "Cl_alpha", "1/deg", "", "CL_alfa ", 32),
     _f("aero", "cmo", "Aero Moment Coeffs", "Cm0 (pitch, at nominal alpha)", "-", "", "Cm_0 ", 6),
     _f("aero", "cm_alfa", "Aero Moment Coeffs", "Cm_alpha", "1/deg", "", "Cm_alfa ", 1),
-    _f("aero", "cm_alfdot", "Aero Moment Coeffs", "Cm_alpha-dot", "1/rad", "", "Cm_adot ", 33),
+    _f("aero", "cm_alfdot", "Aero Moment Coeffs", "Cm_alpha-dot", _AD, "", "Cm_adot ", 33),
     _f("aero", "cm_bet", "Aero Moment Coeffs", "Cm_beta", "1/deg", "", "Cm_beta ", 34),
-    _f("aero", "cm_q", "Aero Moment Coeffs", "Cm_q", "1/rad", "", "Cm_q ", 8),
+    _f("aero", "cm_q", "Aero Moment Coeffs", "Cm_q", _Q, "", "Cm_q ", 8),
     _f(
         "aero",
         "dcm_dv",
@@ -208,9 +246,9 @@ FIELDS: tuple[FieldSpec, ...] = (
     _f("aero", "dcm_dh", "Aero Moment Coeffs", "Partial Cm / Partial H", "1/ft", "", "Cm_h ", 36),
     _f("aero", "cno", "Aero Moment Coeffs", "Cn0 (yaw, at nominal beta)", "-", "", "Cn_0 ", 37),
     _f("aero", "cn_beta", "Aero Moment Coeffs", "Cn_beta", "1/deg", "", "Cn_beta ", 2),
-    _f("aero", "cn_betdot", "Aero Moment Coeffs", "Cn_beta-dot", "1/rad", "", "Cn_bdot ", 38),
-    _f("aero", "cn_p", "Aero Moment Coeffs", "Cn_p", "1/rad", "", "Cn_p ", 10),
-    _f("aero", "cn_r", "Aero Moment Coeffs", "Cn_r", "1/rad", "", "Cn_r ", 11),
+    _f("aero", "cn_betdot", "Aero Moment Coeffs", "Cn_beta-dot", _BD, "", "Cn_bdot ", 38),
+    _f("aero", "cn_p", "Aero Moment Coeffs", "Cn_p", _P, "", "Cn_p ", 10),
+    _f("aero", "cn_r", "Aero Moment Coeffs", "Cn_r", _R, "", "Cn_r ", 11),
     _f("aero", "cn_alfa", "Aero Moment Coeffs", "Cn_alpha", "1/deg", "", "Cn_alfa ", 39),
     _f("surfaces", "mass", "Control Surfaces", "Surface Mass", "slug", "mass", "Ms_surf{k}", 12),
     _f(
@@ -243,7 +281,7 @@ FIELDS: tuple[FieldSpec, ...] = (
         "ca_deldot",
         "Control Surfaces",
         "Ca_delta-dot",
-        "1/(rad/sec)",
+        _DDC,
         "",
         "Cadsurf{k}",
         6,
@@ -253,7 +291,7 @@ FIELDS: tuple[FieldSpec, ...] = (
         "cy_deldot",
         "Control Surfaces",
         "Cy_delta-dot",
-        "1/(rad/sec)",
+        _DDB,
         "",
         "Cydsurf{k}",
         7,
@@ -263,7 +301,7 @@ FIELDS: tuple[FieldSpec, ...] = (
         "cz_deldot",
         "Control Surfaces",
         "Cz_delta-dot",
-        "1/(rad/sec)",
+        _DDC,
         "",
         "Czdsurf{k}",
         8,
@@ -276,7 +314,7 @@ FIELDS: tuple[FieldSpec, ...] = (
         "cl_deldot",
         "Control Surfaces",
         "Cl_delta-dot",
-        "1/(rad/sec)",
+        _DDB,
         "",
         "CLdsurf{k}",
         9,
@@ -286,7 +324,7 @@ FIELDS: tuple[FieldSpec, ...] = (
         "cm_deldot",
         "Control Surfaces",
         "Cm_delta-dot",
-        "1/(rad/sec)",
+        _DDC,
         "",
         "Cmdsurf{k}",
         10,
@@ -296,7 +334,7 @@ FIELDS: tuple[FieldSpec, ...] = (
         "cn_deldot",
         "Control Surfaces",
         "Cn_delta-dot",
-        "1/(rad/sec)",
+        _DDB,
         "",
         "Cndsurf{k}",
         11,

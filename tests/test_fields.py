@@ -63,3 +63,58 @@ def test_paths_read_copy_and_assign():
     assert veh.mass.ixx == 12.0
     with pytest.raises(KeyError, match="no field registered"):
         fields.dialog_rows("Nowhere")
+
+
+def test_units_of_the_derivatives_are_the_models():
+    """Each aero derivative's unit says what the model multiplies it by: per degree for a
+    static derivative, per radian of the non-dimensional rate for a rate derivative (the
+    rate and its c/2V or b/2V named in the unit)."""
+    from ifl_nb.vehicle.layout import SURFACE_RATE_FIELDS
+    from ifl_nb.vehicle.loads import AERO_DERIVATIVES, SURFACE_RATE_SCALES
+
+    length = {"c2v": "c/2V", "b2v": "b/2V"}
+    rate = {"q": "qc/2V", "p": "pb/2V", "r": "rb/2V", "alpha_dot": "alpha-dot c/2V",
+            "beta_dot": "beta-dot b/2V"}  # fmt: skip
+    aero = {f.attr: f for f in fields.fields_of("aero")}
+    checked = 0
+    for terms in AERO_DERIVATIVES:
+        for name, scale, pert in terms:
+            unit = aero[name].unit
+            if scale == "deg":
+                assert unit == "1/deg", (name, unit)
+            elif scale:
+                assert unit == f"1/rad of {rate[pert]}", (name, unit)
+                assert unit.endswith(length[scale]), (name, unit)
+                checked += 1
+    assert checked == 15  # 3 per q, p, r ... : every rate and alpha/beta-dot derivative
+    surf = {f.attr: f for f in fields.fields_of("surfaces")}
+    for name, scale in zip(SURFACE_RATE_FIELDS, SURFACE_RATE_SCALES, strict=True):
+        assert surf[name].unit == f"1/rad of delta-dot {length[scale]}", name
+
+
+def test_the_pitch_and_roll_damping_terms_by_hand(data_dir):
+    """The experiment behind the units (ifl_nb.fields' docstring): on the lifting body the
+    model's pitch-rate damping due to Cm_q alone is qbar S c Cm_q (c/2V) / Iyy, its roll
+    damping due to Cl_p alone qbar S b Cl_p (b/2V) / Ixx (the seed's numbers)."""
+    from ifl_nb.inp import read_inp
+    from ifl_nb.vehicle import linear_vehicle
+
+    veh = read_inp(data_dir / "Lifting_Body.Inp").vehicle(
+        "Lifting-Body at Mach 0.8, Alpha 20, Qbar 400, h=3000 (ft) with 35 Uncertainties"
+    )
+    a, tr, m = veh.aero, veh.trajectory, veh.mass
+    assert (a.cm_q, a.cl_p, m.ixz) == (-0.5, -0.3, 0.0)
+
+    def a_matrix(**aero):
+        v = dataclasses.replace(veh, aero=dataclasses.replace(veh.aero, **aero))
+        lv = linear_vehicle(v)
+        return lv.A, list(lv.states)
+
+    A, states = a_matrix()
+    q, p = states.index("Pitch Rate (rad/sec)"), states.index("Roll Rate (rad/sec)")
+    V, S, c, b = tr.velocity, veh.sref, veh.chord, veh.span
+    mq = A[q, q] - a_matrix(cm_q=0.0)[0][q, q]
+    lp = A[p, p] - a_matrix(cl_p=0.0)[0][p, p]
+    assert mq == pytest.approx(tr.qbar * S * c * a.cm_q * (c / (2 * V)) / m.iyy, rel=1e-9)
+    assert lp == pytest.approx(tr.qbar * S * b * a.cl_p * (b / (2 * V)) / m.ixx, rel=1e-9)
+    assert mq == pytest.approx(-1.2857, abs=1e-4)  # not -3438 (per deg/sec) nor -60 (per rad/s)

@@ -330,3 +330,29 @@ def test_picker_process_file_switches_files(lb_file_copy, tmp_path, data_dir):
     launcher.uncertainties.value = "New Uncertainties for Satellite"
     launcher.open_b.click()
     assert launcher.dialog.editor.variation("flex[50].freq") == 25.0  # completed value
+
+
+def test_rate_derivatives_show_their_units(lb_file_copy):
+    """The aero tabs as the user reads them: static derivatives per degree, rate
+    derivatives per radian of the non-dimensional rate (ifl_nb.fields' docstring)."""
+    from ifl_nb.widgets import open_dialog
+
+    d = open_dialog(lb_file_copy, LB_UNC, LB_SET)
+    shown = {
+        "aero.cm_q": "Cm_q (1/rad of qc/2V)",
+        "aero.cz_q": "Cz_q (1/rad of qc/2V)",
+        "aero.cl_p": "Cl_p (1/rad of pb/2V)",
+        "aero.cn_p": "Cn_p (1/rad of pb/2V)",
+        "aero.cn_r": "Cn_r (1/rad of rb/2V)",
+        "aero.cy_r": "Cy_r (1/rad of rb/2V)",
+        "aero.cm_alfdot": "Cm_alpha-dot (1/rad of alpha-dot c/2V)",
+        "aero.cl_betdot": "Cl_beta-dot (1/rad of beta-dot b/2V)",
+        "aero.cm_alfa": "Cm_alpha (1/deg)",
+        "aero.cy_bet": "Cy_beta (1/deg)",
+        "surfaces[0].cm_del": "Cm_delta (1/deg)",
+        "surfaces[0].cm_deldot": "Cm_delta-dot (1/rad of delta-dot c/2V)",
+        "surfaces[0].cl_deldot": "Cl_delta-dot (1/rad of delta-dot b/2V)",
+    }
+    for key, label in shown.items():
+        assert d.rows[key].label.value == label, key
+    assert d.rows["aero.cm_q"].nominal.value == "-0.5"  # the seed's Cm_q, as read
