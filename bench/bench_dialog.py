@@ -26,6 +26,7 @@ machine); pass ``--files`` to time some.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import threading
 import time
@@ -106,8 +107,31 @@ def time_dialog(stem: str, timeout: float = 3600.0) -> dict[str, float | str]:
         "verdict": t_line[0] if t_line else float("nan"),
         "done": t_done,
         "v": run.verdict if run.ok else f"failed: {run.message[:60]}",
-        "live": f"{live.drawings} live charts, {live.draw_seconds:.1f} s drawing",
+        "live": f"{live.drawings} live charts ({live.process_drawings} in the helper "
+        f"process), {live.draw_seconds:.1f} s drawing",
     }
+
+
+@contextlib.contextmanager
+def live_mode(mode: str):
+    """The live μ chart drawn in the helper process ("process", the dialog's way), in the
+    drawing thread ("thread": as without a helper process) or only once ("off")."""
+    from ifl_nb.render import Renderer
+
+    figures = _dialog_module().figures
+    live_chart, helper = figures.LiveMuChart, figures.renderer
+    gaps = live_chart.GAP, live_chart.GAP_PROCESS
+    if mode == "thread":
+        none = Renderer()
+        none.shutdown()
+        figures.renderer = lambda: none
+    elif mode == "off":
+        live_chart.GAP = live_chart.GAP_PROCESS = 1e9
+    try:
+        yield
+    finally:
+        live_chart.GAP, live_chart.GAP_PROCESS = gaps
+        figures.renderer = helper
 
 
 def time_analyse(stem: str) -> float:
@@ -124,6 +148,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--files", nargs="+", default=list(FILES), choices=FILES)
     ap.add_argument("--no-peer", action="store_true", help="skip the direct analyse() timing")
+    ap.add_argument(
+        "--live",
+        choices=("process", "thread", "off"),
+        nargs="+",
+        default=["process"],
+        help="where the live mu chart is drawn: the helper process (the dialog's way), the "
+        "drawing thread (no helper process), or once only (off); several: each in turn",
+    )
+    ap.add_argument("--repeat", type=int, default=1, help="rounds over the files and --live")
     args = ap.parse_args()
     # the imports and the first controller design are paid once, before the first timing
     _dialog_module()
@@ -133,15 +166,19 @@ def main() -> None:
         f"{'file':14s} {'open':>7s} {'first mu':>9s} {'drawn':>7s} {'verdict':>8s} "
         f"{'done':>7s} {'analyse':>8s}  verdict"
     )
-    for stem in args.files:
-        r = time_dialog(stem)
-        peer = float("nan") if args.no_peer else time_analyse(stem)
-        print(
-            f"{stem:14s} {r['open']:6.2f}s {r['first mu']:8.1f}s {r['chart']:6.1f}s "
-            f"{r['verdict']:7.1f}s {r['done']:6.1f}s "
-            f"{peer:7.1f}s  {r['v']} ({r['live']})",
-            flush=True,
-        )
+    for _ in range(args.repeat):
+        for stem in args.files:
+            for live in args.live:
+                with live_mode(live):
+                    r = time_dialog(stem)
+                peer = float("nan") if args.no_peer else time_analyse(stem)
+                name = stem if args.live == ["process"] else f"{stem[:6]}/{live}"
+                print(
+                    f"{name:14s} {r['open']:6.2f}s {r['first mu']:8.1f}s {r['chart']:6.1f}s "
+                    f"{r['verdict']:7.1f}s {r['done']:6.1f}s "
+                    f"{peer:7.1f}s  {r['v']} ({r['live']})",
+                    flush=True,
+                )
 
 
 if __name__ == "__main__":

@@ -63,6 +63,16 @@ class Lab:
         with urllib.request.urlopen(req, timeout=10) as r:  # noqa: S310 - localhost
             return json.loads(r.read())
 
+    def shutdown_kernels(self) -> None:
+        """Shut down every running kernel."""
+        for k in self.api("kernels"):
+            req = urllib.request.Request(
+                f"{self.url}/api/kernels/{k['id']}",
+                method="DELETE",
+                headers={"Authorization": f"token {self.token}"},
+            )
+            urllib.request.urlopen(req, timeout=30).close()  # noqa: S310 - localhost
+
     def kernel_states(self) -> list[str]:
         """Execution state of every running kernel ("starting", "idle", "busy")."""
         return [k.get("execution_state", "") for k in self.api("kernels")]

@@ -19,6 +19,7 @@ from ipywidgets.widgets.widget_string import HTMLStyle, LabelStyle, TextStyle
 
 from ifl_nb.editor import TABS, ModelFiles, RunResult, UncertaintyEditor, ValidationResult
 from ifl_nb.fields import dialog_rows, dialog_tabs
+from ifl_nb.render import renderer
 
 #: Background of the read-only nominal fields (the seed's "light blue").
 NOMINAL_BACKGROUND = "#d6ecff"
@@ -644,6 +645,7 @@ class UncertaintyDialog:
             self.charts[name] = img
         self.output.children = list(self.charts.values())
         mu_img = self.charts["mu"]
+        renderer().start()  # (at once if the dialog's preload has not started it yet)
         self.live = LiveMuChart().start(lambda png: _show_image(mu_img, png))
         self.job = BackgroundRun(
             lambda progress: ed.run(
@@ -761,6 +763,7 @@ def _preload_analysis() -> None:
         _import_analysis()
     except Exception:  # noqa: S110 - Run imports them again and reports a failure
         pass
+    renderer().start()  # the live charts' helper process (ifl_nb.render)
 
 
 def _result_widgets(

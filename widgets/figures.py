@@ -5,7 +5,6 @@ Kept apart from the dialog so that the charts can be made (and tested) without w
 
 from __future__ import annotations
 
-import io
 import threading
 import time
 from collections.abc import Callable
@@ -13,12 +12,12 @@ from typing import Any
 
 import numpy as np
 
+from ifl_nb.render import DPI, live_mu_figure, live_mu_png, png_bytes, renderer
+
 
 def png_of(fig) -> bytes:
     """PNG bytes of a matplotlib figure (80 dpi, as the dialog shows its charts)."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=80)
-    return buf.getvalue()
+    return png_bytes(fig, DPI)
 
 
 _png = png_of
@@ -98,9 +97,12 @@ class LiveMuChart:
     `add` only records a point (any thread; the Run's worker calls it, so it must not
     slow the solver).  `start` runs a drawing thread that hands ``on_png(png)`` a new
     chart whenever points came in, at most every ``min_interval`` seconds and leaving
-    at least ``GAP x`` the last drawing's time between two drawings (the drawing, which
-    holds the interpreter lock most of the time, takes at most a tenth of the time from
-    the solver); `stop` ends it: no ``on_png`` after it returns.
+    at least ``GAP x`` the last drawing's time between two drawings (a drawing in this
+    process holds the interpreter lock most of the time: it takes at most a tenth of the
+    time from the solver).  The drawings are made in the session's helper process once it
+    is ready (:class:`ifl_nb.render.Renderer`: no interpreter lock taken from the solver;
+    ``GAP_PROCESS`` there), in the drawing thread until then.  `stop` ends it: no
+    ``on_png`` after it returns.
 
     Parameters
     ----------
@@ -110,6 +112,8 @@ class LiveMuChart:
     #: pause between two drawings, in units of the last drawing's time (measured with the
     #: dialog's bench: 4 gave the CMG Run 14 drawings and 9.7 s of drawing in a 60 s Run)
     GAP = 9.0
+    #: the same for a drawing in the helper process (it only shares the machine's cores)
+    GAP_PROCESS = 6.0
 
     def __init__(self, min_interval: float = 0.5) -> None:
         self.min_interval = float(min_interval)
@@ -121,6 +125,8 @@ class LiveMuChart:
         self._thread: threading.Thread | None = None
         self.drawings = 0  # number of charts handed to on_png
         self.draw_seconds = 0.0  # time spent drawing them
+        self.process_drawings = 0  # of them, drawn in the helper process
+        self.in_process = False  # the last drawing was made in the helper process
 
     @property
     def n_points(self) -> int:
@@ -178,7 +184,7 @@ class LiveMuChart:
                 continue
             spent = time.perf_counter() - t0
             with self._emit:
-                if self._stopped.is_set():
+                if self._stopped.is_set() or png is None:
                     return
                 try:
                     on_png(png)
@@ -186,22 +192,18 @@ class LiveMuChart:
                     pass
                 self.drawings += 1
                 self.draw_seconds += spent
-            self._stopped.wait(max(self.min_interval, self.GAP * spent))
+                self.process_drawings += self.in_process
+            gap = self.GAP_PROCESS if self.in_process else self.GAP
+            self._stopped.wait(max(self.min_interval, gap * spent))
 
     def figure(self):
-        """The chart of the points so far (a matplotlib Figure)."""
-        from ifl_nb.plots import plot_mu
+        """The chart of the points so far (a matplotlib Figure,
+        :func:`ifl_nb.render.live_mu_figure`)."""
+        return live_mu_figure(self.curves())
 
-        curves = self.curves()
-        fig = _figure(figsize=(7.5, 3.2 * max(len(curves), 1)))
-        axes = fig.subplots(max(len(curves), 1), 1, squeeze=False)[:, 0]
-        for ax, (part, cv) in zip(axes, curves.items(), strict=False):
-            n = sum(len(wb[0]) for wb in cv.values())
-            # a lower bound of 0 cannot sit on the log axis: drawn from its first positive
-            shown = {k: (wb[0], np.where(wb[1] > 0, wb[1], np.nan)) for k, wb in cv.items()}
-            plot_mu(shown, ax=ax, title=f"{part}: mu so far ({n} frequencies solved)")
-        return fig
-
-    def png(self) -> bytes:
-        """PNG of `figure`."""
-        return _png(self.figure())
+    def png(self) -> bytes | None:
+        """PNG of `figure`, drawn in the session's helper process once it is ready
+        (:class:`ifl_nb.render.Renderer`; None when stopped while it was drawn)."""
+        r = renderer()
+        self.in_process = r.in_process
+        return r.draw(live_mu_png, self.curves(), cancelled=self._stopped.is_set)
