@@ -371,8 +371,19 @@ LB_SET = "Uncertainties at Mach=0.8, Alpha=20"
 #: The second cell: the kernel's clock and whether the dialog's Run is still working.
 MARKER_CELL = (
     "import time\n"
+    "from ifl_nb.render import renderer\n"
     "print(f'marker {time.strftime(\"%H:%M:%S\")} '\n"
-    "      f'run working: {dlg.job is not None and dlg.job.running}')"
+    "      f'run working: {dlg.job is not None and dlg.job.running} '\n"
+    "      f'(live chart helper process ready: {renderer().in_process})')"
+)
+
+#: The third cell: the live chart's helper process works in a Jupyter kernel.
+HELPER_CELL = (
+    "t = time.time()\n"
+    "while not renderer().in_process and time.time() - t < 60:\n"
+    "    time.sleep(0.1)\n"
+    "print(f'helper process ready: {renderer().in_process}; '\n"
+    "      f'live charts {dlg.live.drawings}, {dlg.live.process_drawings} drawn by it')"
 )
 
 
@@ -391,7 +402,7 @@ def test_a_cell_executes_during_a_run_in_jupyterlab(tmp_path):
 
     inp = tmp_path / "Lifting_Body.Inp"
     shutil.copyfile(LB_FILE, inp)
-    write_notebook(tmp_path / "run.ipynb", dialog_cell(inp, LB, LB_SET), MARKER_CELL)
+    write_notebook(tmp_path / "run.ipynb", dialog_cell(inp, LB, LB_SET), MARKER_CELL, HELPER_CELL)
     with jupyterlab(tmp_path) as lab, sync_playwright() as pw:
         browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
         try:
@@ -434,10 +445,28 @@ def test_a_cell_executes_during_a_run_in_jupyterlab(tmp_path):
             verdict = page.inner_text(f"{dlg} .ifl-verdict")
             assert "stability margin in [" in verdict, verdict
             assert "marker" in cell_output(page, 1)
+            run_cell(page, 2)  # the helper process that draws the live chart started
+            page.wait_for_function(
+                "document.querySelectorAll('.jp-Notebook .jp-Cell')[2]"
+                ".querySelector('.jp-OutputArea').innerText.includes('helper process ready')",
+                timeout=120_000,
+            )
+            helper = cell_output(page, 2).strip()
+            assert "helper process ready: True" in helper, helper
+            # the aero tabs: whole labels, the rate derivatives' units as the model uses them
+            for tab, unit in (
+                ("Aero Moment Coeffs", "Cm_q (1/rad of qc/2V)"),
+                ("Aero Force Coeffs", "Cy_r (1/rad of rb/2V)"),
+                ("Control Surfaces", "Cm_delta-dot (1/rad of delta-dot c/2V)"),
+            ):
+                page.click(f"{dlg} .lm-TabBar-tab:has-text('{tab}')")
+                page.wait_for_selector(f"{dlg} :text('{unit}')", timeout=60_000)
+                assert page.evaluate(CLIPPED_JS) == [], tab
             print(
                 f"\nJupyterLab, lifting body: notebook ready {t_lab:.1f} s, dialog shown "
                 f"{t_open:.1f} s after running its cell; after Run: marker cell's output "
                 f"{t_marker:.1f} s, first mu chart {t_mu:.1f} s, verdict {t_verdict:.1f} s"
+                f"\n  the marker cell printed: {seen['out'].strip()}\n  then: {helper}"
             )
         finally:
             browser.close()
