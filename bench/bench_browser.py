@@ -47,7 +47,7 @@ def time_file(page, lab, stem: str, folder: Path) -> dict[str, float]:
     shutil.copyfile(ROOT / "data" / f"{stem}.Inp", inp)
     write_notebook(folder / f"{stem}.ipynb", dialog_cell(inp, veh, unc))
     t0 = time.perf_counter()
-    page.goto(lab.notebook_url(f"{stem}.ipynb"), timeout=120_000)
+    page.goto(lab.notebook_url(f"{stem}.ipynb", workspace=stem), timeout=120_000)
     page.wait_for_selector(".jp-Notebook .jp-Cell .jp-InputPrompt", timeout=120_000)
     wait_kernel_idle(page, lab)
     t_lab = time.perf_counter() - t0

@@ -51,9 +51,11 @@ class Lab:
     token: str
     root: Path
 
-    def notebook_url(self, name: str) -> str:
-        """The page of notebook ``name`` (relative to the root folder)."""
-        return f"{self.url}/lab/tree/{name}?token={self.token}"
+    def notebook_url(self, name: str, workspace: str | None = None) -> str:
+        """The page of notebook ``name`` (relative to the root folder); in a workspace of
+        its own when ``workspace`` is given (no notebook of an earlier page reopened)."""
+        where = f"/lab/workspaces/{workspace}" if workspace else "/lab"
+        return f"{self.url}{where}/tree/{name}?token={self.token}"
 
     def api(self, path: str):
         """GET ``/api/<path>`` (JSON)."""

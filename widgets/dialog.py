@@ -647,10 +647,15 @@ class UncertaintyDialog:
         mu_img = self.charts["mu"]
         renderer().start()  # (at once if the dialog's preload has not started it yet)
         self.live = LiveMuChart().start(lambda png: _show_image(mu_img, png))
+
+        def work(progress):
+            with _one_blas_thread():
+                return ed.run(
+                    progress=progress, omega=omega, on_point=self._point, on_loops=self._loops
+                )
+
         self.job = BackgroundRun(
-            lambda progress: ed.run(
-                progress=progress, omega=omega, on_point=self._point, on_loops=self._loops
-            ),
+            work,
             on_progress=self._show_progress,
             on_done=self._run_done,
             prepare=_import_analysis,
@@ -695,6 +700,10 @@ class UncertaintyDialog:
         self.progress_text.value = state.text
 
     def _run_done(self, job: BackgroundRun) -> None:
+        with _one_blas_thread():  # the verdict line and the final charts
+            self._run_done_here(job)
+
+    def _run_done_here(self, job: BackgroundRun) -> None:
         if self.live is not None:
             self.live.stop()  # no live frame after this: the final charts replace it
         if job.cancelled:
@@ -738,6 +747,16 @@ class UncertaintyDialog:
         color = "#1b5e20" if good else "#b00020"
         lines = "<br>".join(html.escape(x, quote=False) for x in text.splitlines())
         self.verdict.value = f'<b style="color:{color}">{lines}</b>'
+
+
+def _one_blas_thread():
+    """One BLAS thread while a Run works and ends, as the μ engine's own calls use: a kernel
+    has OpenBLAS's default (a thread per core), and on a busy 2-core machine its threads
+    made a Run many times slower (measured: the satellite's verdict line 51 s instead of
+    0.5 s, the Shuttle's Run 60 s instead of 14 s in JupyterLab)."""
+    from threadpoolctl import threadpool_limits
+
+    return threadpool_limits(limits=1, user_api="blas")
 
 
 def _import_analysis() -> None:
