@@ -18,6 +18,12 @@ issue's targets: first μ points within 5 s of Run for every file; the verdict w
 for the lifting body, Shuttle and satellite, 60 s for the CMG spacecraft.
 
 Run:  python bench/bench_dialog.py [--files Lifting_Body Shuttle_Stg2 ...] [--no-peer]
+      [--live process thread off] [--repeat N]
+
+``--live`` compares where the live μ chart is drawn (the helper process, the drawing thread,
+or only once); run it as a user's kernel runs (without ``OPENBLAS_NUM_THREADS``) and with
+``OPENBLAS_NUM_THREADS=1``: on a busy 2-core machine the default BLAS threads made the
+direct ``analyse`` 5-15x slower (the dialog's Run limits itself to one).
 
 The whole set takes many minutes (the CMG spacecraft alone ~10 min on a loaded 2-core
 machine); pass ``--files`` to time some.
