@@ -54,6 +54,8 @@ from typing import TYPE_CHECKING, Any
 import control as ct
 import numpy as np
 
+from ifl_nb.threads import one_blas_thread
+
 if TYPE_CHECKING:
     from collections.abc import Sequence
 
@@ -497,6 +499,7 @@ def _resolve(
     return source, source.vehicle(vehicle), path
 
 
+@one_blas_thread
 def analyse(
     source: Any,
     vehicle: str | None = None,

@@ -20,6 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from ifl_nb.threads import one_blas_thread
+
 __all__ = ["Contribution", "contributions", "verdict_line", "verdict_warnings"]
 
 #: A closed-loop pole closer than this to s = 0 (1/s) is reported as a pole at the origin.
@@ -107,6 +109,7 @@ def _fmt(x: float) -> str:
     return "inf" if not np.isfinite(x) else f"{x:.3g}"
 
 
+@one_blas_thread
 def verdict_line(analysis: Any, top: int = 3) -> str:
     """The verdict of a Run in one line (then its warnings, one per line).
 

@@ -17,6 +17,7 @@ from scipy.optimize import minimize_scalar
 from threadpoolctl import threadpool_limits
 
 from ifl_nb.frequency import freqresp
+from ifl_nb.threads import one_blas_thread
 
 from .engine import MussvInfo, MussvOptions, mussv
 from .lower import eig_triples, track_eigenvalue, zero_frequency_lower
@@ -475,6 +476,7 @@ def closed_loop_poles(sys, delta) -> np.ndarray:
     return np.linalg.eigvals(a + b @ k @ c)
 
 
+@one_blas_thread
 def robust_stability(
     sys,
     blk,
