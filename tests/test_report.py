@@ -142,7 +142,7 @@ def test_the_lifting_body_parameters_map_to_their_values_and_units(lb):
 
 def test_units_of_parameter_keys():
     assert unit_of("aero.cm_alfa") == "1/deg"
-    assert unit_of("aero.cm_q") == "1/rad"
+    assert unit_of("aero.cm_q") == "1/rad of qc/2V"  # per rad of the non-dimensional rate
     assert unit_of("mass.xcg") == "ft"
     assert unit_of("surfaces[2].cn_del") == "1/deg"
     assert unit_of("flex[3].freq") == "rad/s"
