@@ -76,6 +76,7 @@ def plot_mu(
     if not isinstance(curves, Mapping):
         curves = {"μ": curves}
     fig, ax = _new_ax(ax, figsize)
+    notes = []
     for label, obj in curves.items():
         w, b = mu_curve(obj)
         # a log axis cannot show ω = 0 (robust_stability evaluates it): say it in the label
@@ -123,21 +124,31 @@ def plot_mu(
                     gid=f"certified:{label}",
                 )
             # a peak in the right part of the axis gets its note on its left, so that the
-            # text stays inside the axes
+            # text stays inside the axes (above or below the peak: decided once the limits
+            # are known, below)
             right = w.size > 1 and w[0] > 0 and np.log(wk / w[0]) > 0.5 * np.log(w[-1] / w[0])
-            ax.annotate(
-                note,
-                (wk, bk),
-                xytext=(-6, 6) if right else (6, 6),
-                textcoords="offset points",
-                ha="right" if right else "left",
-                fontsize=8,
-                color=line.get_color(),
-                gid=f"note:{label}",
-            )
+            notes.append((note, wk, bk, right, line.get_color(), label))
     ax.axhline(1.0, color="k", lw=1.0, ls=":", gid="mu=1", label="μ = 1")
     ax.set_xscale("log")
     ax.set_yscale(yscale)
+    y0, y1 = ax.get_ylim()
+    for note, wk, bk, right, color, label in notes:
+        if yscale == "log" and y0 > 0 and bk > 0:
+            frac = np.log(bk / y0) / np.log(y1 / y0)
+        else:
+            frac = (bk - y0) / (y1 - y0) if y1 > y0 else 0.0
+        high = frac > 0.7  # a two-line note above a peak this high would leave the axes
+        ax.annotate(
+            note,
+            (wk, bk),
+            xytext=(-6 if right else 6, -8 if high else 6),
+            textcoords="offset points",
+            ha="right" if right else "left",
+            va="top" if high else "baseline",
+            fontsize=8,
+            color=color,
+            gid=f"note:{label}",
+        )
     ax.set_xlabel("Frequency (rad/s)")
     ax.set_ylabel("μ (structured singular value)")
     ax.grid(True, which="both", alpha=0.3)

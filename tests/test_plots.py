@@ -63,6 +63,20 @@ def test_plot_mu_peak_note_stays_inside_the_axes(peak_at):
     box = note.get_window_extent()
     ax_box = fig.axes[0].get_window_extent()
     assert ax_box.x0 - 1 <= box.x0 and box.x1 <= ax_box.x1 + 1, (box, ax_box)
+    assert ax_box.y0 - 1 <= box.y0 and box.y1 <= ax_box.y1 + 1, (box, ax_box)
+
+
+def test_plot_mu_note_of_a_high_peak_stays_below_the_top():
+    """Notebook 05's complex peak (μ 19.6 with the rest near 0.2, log axis) had its note
+    written over the title: a peak near the top gets its note below it."""
+    w = np.logspace(-3, 2, 200)
+    up = 0.2 + 19.4 * np.exp(-((np.log10(w / 4.0)) ** 2) / 0.001)
+    fig = plot_mu({"complex": (w, np.column_stack([up, 0.9 * up]))}, title="a title")
+    fig.canvas.draw()
+    (note,) = _by_gid(fig, "note:complex")
+    box = note.get_window_extent()
+    ax_box = fig.axes[0].get_window_extent()
+    assert box.y1 <= ax_box.y1 + 1, (box, ax_box)
 
 
 def test_plot_mu_from_result_object():
