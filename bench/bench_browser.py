@@ -32,10 +32,10 @@ from bench_dialog import FILES, titles  # noqa: E402
 from browserlab import (  # noqa: E402
     ARGS,
     CHROMIUM,
+    DIALOG,
     dialog_cell,
     jupyterlab,
-    run_cell,
-    wait_kernel_idle,
+    open_dialog,
     write_notebook,
 )
 
@@ -46,16 +46,8 @@ def time_file(page, lab, stem: str, folder: Path) -> dict[str, float]:
     inp = folder / f"{stem}.Inp"
     shutil.copyfile(ROOT / "data" / f"{stem}.Inp", inp)
     write_notebook(folder / f"{stem}.ipynb", dialog_cell(inp, veh, unc))
-    t0 = time.perf_counter()
-    page.goto(lab.notebook_url(f"{stem}.ipynb", workspace=stem), timeout=120_000)
-    page.wait_for_selector(".jp-Notebook .jp-Cell .jp-InputPrompt", timeout=120_000)
-    wait_kernel_idle(page, lab)
-    t_lab = time.perf_counter() - t0
-    t1 = time.perf_counter()
-    run_cell(page, 0)
-    dlg = ".jp-Notebook .ifl-dialog"
-    page.wait_for_selector(f"{dlg} .ifl-variation input", timeout=120_000)
-    t_fields = time.perf_counter() - t1
+    t_lab, t_fields = open_dialog(page, lab, f"{stem}.ipynb", workspace=stem)
+    dlg = DIALOG
     time.sleep(3.0)  # as a user would: the dialog's preload runs meanwhile
     t_run = time.perf_counter()
     page.click(f"{dlg} .ifl-run")

@@ -17,43 +17,17 @@ Usage: python bench/bench_gap.py [--sizes 2 3 4 6] [--seeds 1 2 3] [--samples 40
 from __future__ import annotations
 
 import argparse
-import itertools
+import sys
 import time
+from pathlib import Path
 
-import numpy as np
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
-from ifl_nb.mu import robust_stability
-from ifl_nb.mu.analysis import default_grid
-from ifl_nb.mu.problems import random_modal_lft
+from referee import referee_margin  # noqa: E402
 
-
-def referee(sys, n: int, samples: int, seed: int = 0) -> float:
-    a, b, c, d = (np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
-
-    def unstable(delta):
-        dd = np.diag(delta)
-        acl = a + b @ dd @ np.linalg.solve(np.eye(n) - d @ dd, c)
-        return np.max(np.linalg.eigvals(acl).real) >= 0
-
-    rng = np.random.default_rng(seed)
-    pts = rng.uniform(-1, 1, (samples, n))
-    pts[np.arange(samples), rng.integers(0, n, samples)] = rng.choice([-1.0, 1.0], samples)
-    pts = np.vstack([np.array(list(itertools.product([-1.0, 1.0], repeat=n))), pts])
-    best = np.inf
-    for p in pts:
-        prev = 0.0
-        for t in np.geomspace(0.5, 200, 160):
-            if t >= best:
-                break
-            if unstable(t * p):
-                lo, hi = prev, t
-                for _ in range(40):
-                    mid = 0.5 * (lo + hi)
-                    lo, hi = (lo, mid) if unstable(mid * p) else (mid, hi)
-                best = hi
-                break
-            prev = t
-    return best
+from ifl_nb.mu import robust_stability  # noqa: E402
+from ifl_nb.mu.analysis import default_grid  # noqa: E402
+from ifl_nb.mu.problems import random_modal_lft  # noqa: E402
 
 
 def main(argv=None) -> None:
@@ -69,13 +43,13 @@ def main(argv=None) -> None:
     print("|---|---|---|---|---|---|---|---|")
     for n in args.sizes:
         for seed in args.seeds:
-            sys = random_modal_lft(n, 5, seed=seed)
+            model = random_modal_lft(n, 5, seed=seed)
             blk = [[-1, 0]] * n
-            om = default_grid(sys, 40)
+            om = default_grid(model, 40)
             row = [f"{n}, {seed}"]
             for bnb in (False, True):
                 t = time.perf_counter()
-                r = robust_stability(sys, blk, om, certify=True, certify_bnb=bnb, cert_tol=5e-3)
+                r = robust_stability(model, blk, om, certify=True, certify_bnb=bnb, cert_tol=5e-3)
                 el = time.perf_counter() - t
                 width = 100 * (r.margin_upper / r.margin_lower - 1)
                 tag = "" if r.axis_certified else " (not certified)"
@@ -84,7 +58,7 @@ def main(argv=None) -> None:
                     f"{width:.2f} %",
                     f"{el:.1f} s",
                 ]
-            row.append(f"{referee(sys, n, args.samples):.4f}")
+            row.append(f"{referee_margin(model, n, args.samples):.4f}")
             print("| " + " | ".join(row) + " |", flush=True)
 
 

@@ -24,6 +24,8 @@ from pathlib import Path
 import nbformat
 
 ROOT = Path(__file__).resolve().parent.parent
+#: the dialog's root element in a JupyterLab notebook page
+DIALOG = ".jp-Notebook .ifl-dialog"
 CHROMIUM = Path("/usr/bin/chromium")
 ARGS = [
     "--headless",
@@ -193,3 +195,17 @@ def cell_output(page, index: int) -> str:
     """The text of cell ``index``'s outputs."""
     cell = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-Notebook .jp-Cell").nth(index)
     return cell.locator(".jp-OutputArea").inner_text()
+
+
+def open_dialog(page, lab: Lab, name: str, workspace: str | None = None) -> tuple[float, float]:
+    """Open notebook ``name`` and run its first cell (the dialog); returns the seconds until
+    the notebook is ready (kernel idle) and from running the cell until the fields show."""
+    t0 = time.perf_counter()
+    page.goto(lab.notebook_url(name, workspace=workspace), timeout=120_000)
+    page.wait_for_selector(".jp-Notebook .jp-Cell .jp-InputPrompt", timeout=120_000)
+    wait_kernel_idle(page, lab)
+    t_lab = time.perf_counter() - t0
+    t1 = time.perf_counter()
+    run_cell(page, 0)
+    page.wait_for_selector(f"{DIALOG} .ifl-variation input", timeout=120_000)
+    return t_lab, time.perf_counter() - t1

@@ -20,23 +20,15 @@ from pathlib import Path
 
 import nbformat
 import pytest
+from browserlab import ARGS, CHROMIUM
+from browserlab import free_port as _free_port
 
-CHROMIUM = Path("/usr/bin/chromium")
 ROOT = Path(__file__).resolve().parent.parent
 DATA_FILE = ROOT / "data" / "Satellite_RW.Inp"
 VEHICLE = "Flex Satellite with Reaction Wheels"
 NEW_TITLE = "Browser Test Uncertainties for Satellite"
 SET = "Uncertainties for the Flex Satellite with Reaction Wheels"
 INERTIA = "Moments and products of Inertias Ixx, Iyy, Izz"
-ARGS = [
-    "--headless",
-    "--no-sandbox",
-    "--disable-gpu",
-    "--disable-background-networking",
-    "--disable-component-update",
-    "--disable-sync",
-    "--no-first-run",
-]
 
 pytestmark = pytest.mark.browser
 
@@ -53,12 +45,6 @@ def _requirements():
     except ImportError:
         pytest.skip("voila is missing (pip install -e '.[dev]')")
     return sync_playwright
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def _wait_port(port: int, proc: subprocess.Popen, timeout: float = 90.0) -> None:
@@ -392,11 +378,12 @@ def test_a_cell_executes_during_a_run_in_jupyterlab(tmp_path):
     run while the Run works prints its marker before the verdict line appears."""
     sync_playwright = _requirements()
     from browserlab import (
+        DIALOG,
         cell_output,
         dialog_cell,
         jupyterlab,
+        open_dialog,
         run_cell,
-        wait_kernel_idle,
         write_notebook,
     )
 
@@ -407,16 +394,8 @@ def test_a_cell_executes_during_a_run_in_jupyterlab(tmp_path):
         browser = pw.chromium.launch(executable_path=str(CHROMIUM), args=ARGS)
         try:
             page = browser.new_page(viewport={"width": 1200, "height": 1000})
-            t0 = time.perf_counter()
-            page.goto(lab.notebook_url("run.ipynb"), timeout=120_000)
-            page.wait_for_selector(".jp-Notebook .jp-Cell .jp-InputPrompt", timeout=120_000)
-            wait_kernel_idle(page, lab)
-            t_lab = time.perf_counter() - t0
-            t1 = time.perf_counter()
-            run_cell(page, 0)
-            dlg = ".jp-Notebook .ifl-dialog"
-            page.wait_for_selector(f"{dlg} .ifl-variation input", timeout=120_000)
-            t_open = time.perf_counter() - t1
+            t_lab, t_open = open_dialog(page, lab, "run.ipynb")
+            dlg = DIALOG
             t_run = time.perf_counter()
             page.click(f"{dlg} .ifl-run")
             page.wait_for_selector(f"{dlg} .ifl-cancel", state="visible", timeout=30_000)

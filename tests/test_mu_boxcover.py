@@ -5,7 +5,8 @@ Checked against independent truth:
 - the box realisation against the direct formula ``(I - M C)⁻¹ M R`` at sample frequencies;
 - a branch-and-bound proof's interval against a direct evaluation of every leaf's D,G
   inequality at frequencies inside it, and its leaves against the box they must tile;
-- the certified margin interval against a referee written here: a dense search of the
+- the certified margin interval against a referee written for the tests (``tests/referee.py``;
+  the lifting-body case has its own, here): a dense search of the
   parameter box along rays (vertices and random points of the box surface), with the
   closed loop's eigenvalues computed from its own formula, frequency free.
 """
@@ -16,6 +17,8 @@ import itertools
 
 import numpy as np
 import pytest
+from referee import abcd as state_matrices
+from referee import alpha, referee_margin
 
 from ifl_nb.frequency import freqresp
 from ifl_nb.mu import robust_stability
@@ -25,12 +28,8 @@ from ifl_nb.mu.structure import parse_blk
 from ifl_nb.mu.upper import check_lmi
 
 
-def _abcd(sys):
-    return tuple(np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
-
-
 def test_box_realisation_is_the_centred_and_scaled_loop():
-    a, b, c, d = _abcd(random_modal_lft(3, 4, seed=7))
+    a, b, c, d = state_matrices(random_modal_lft(3, 4, seed=7))
     rng = np.random.default_rng(0)
     centre = rng.uniform(-2, 2, 3)
     radius = rng.uniform(0.5, 3, 3)
@@ -45,7 +44,7 @@ def test_box_realisation_is_the_centred_and_scaled_loop():
 
 def test_box_proof_interval_holds_at_every_sampled_frequency():
     sys = random_modal_lft(3, 5, seed=1)
-    abcd = with_modal_form(_abcd(sys))
+    abcd = with_modal_form(state_matrices(sys))
     st = parse_blk([[-1, 0]] * 3)
     claim, w0 = 0.09, 0.08  # D,G alone gives 0.17 here; the real μ is 0.036
     proof, res = box_proof(abcd, st, w0, claim, 0.01, max_nodes=400)
@@ -76,57 +75,21 @@ def test_box_proof_interval_holds_at_every_sampled_frequency():
     assert any(viol)
 
 
-def _alpha(sys, delta: np.ndarray) -> float:
-    """Spectral abscissa of the loop closed with w = diag(δ) z, from its own formula."""
-    a, b, c, d = _abcd(sys)
-    dd = np.diag(delta)
-    acl = a + b @ dd @ np.linalg.solve(np.eye(len(delta)) - d @ dd, c)
-    return float(np.max(np.linalg.eigvals(acl).real))
-
-
-def _referee_margin(sys, n: int, samples: int, seed: int = 0) -> float:
-    """Smallest scale t of the box |δ_i| <= t holding a destabilising δ, by rays."""
-    rng = np.random.default_rng(seed)
-    pts = rng.uniform(-1, 1, (samples, n))
-    pts[np.arange(samples), rng.integers(0, n, samples)] = rng.choice([-1.0, 1.0], samples)
-    pts = np.vstack([np.array(list(itertools.product([-1.0, 1.0], repeat=n))), pts])
-
-    def unstable(delta: np.ndarray) -> bool:
-        return _alpha(sys, delta) >= 0
-
-    best = np.inf
-    ts = np.geomspace(0.5, 100, 160)
-    for p in pts:
-        prev = 0.0
-        for t in ts:
-            if t >= best:
-                break
-            if unstable(t * p):
-                lo, hi = prev, t
-                for _ in range(40):
-                    mid = 0.5 * (lo + hi)
-                    lo, hi = (lo, mid) if unstable(mid * p) else (mid, hi)
-                best = hi
-                break
-            prev = t
-    return best
-
-
 @pytest.mark.parametrize("n, seed", [(2, 1)])
 def test_certified_margin_interval_is_tight_against_the_referee(n, seed):
     sys = random_modal_lft(n, 5, seed=seed)
     blk = [[-1, 0]] * n
     res = robust_stability(sys, blk, certify=True, certify_bnb=True, cert_tol=5e-3)
     assert res.axis_certified
-    ref = _referee_margin(sys, n, samples=300)
+    ref = referee_margin(sys, n, samples=300)
     # the certified lower end is below every destabilising scale the referee finds
     assert res.margin_lower <= ref * (1 + 1e-9)
     # the reported Δ (size margin_upper) destabilises: past it the loop is unstable, and
     # it is not much above the referee's smallest
     delta = np.diag(res.delta).real
     assert np.max(np.abs(delta)) == pytest.approx(res.margin_upper, rel=1e-9)
-    assert _alpha(sys, delta * (1 + 1e-4)) > 0
-    assert _alpha(sys, delta * 0.98) < 0
+    assert alpha(sys, delta * (1 + 1e-4)) > 0
+    assert alpha(sys, delta * 0.98) < 0
     assert res.margin_upper <= ref * (1 + 2e-3)
     # the interval is at most 1 % wide (the D,G covering alone: as wide as cert_tol allows
     # where the D,G bound is tight, several times wider near lightly damped modes)
@@ -164,7 +127,7 @@ def test_vertex_destabilising_delta_found_on_the_lifting_body_pitch_loop():
     sq /= np.max(np.abs(sq), axis=1, keepdims=True)
 
     def unstable_at(k):
-        return any(_alpha(part.T11, k * d) >= 0 for d in sq)
+        return any(alpha(part.T11, k * d) >= 0 for d in sq)
 
     lo, hi = 1.0, 50.0
     assert unstable_at(hi) and not unstable_at(lo)
