@@ -712,7 +712,8 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
     bound is above the covering's target is proven below it by branch and bound on the
     real blocks (:func:`ifl_nb.mu.certificate.box_proof`) before the target is raised.
     """
-    from .certificate import box_proof, cover_axis, make_scaling, with_modal_form
+    from .certificate import box_proof, cover_axis, make_scaling, response, with_modal_form
+    from .lower import certify as certify_delta
 
     with threadpool_limits(limits=1, user_api="blas"):
         abcd = with_modal_form(abcd)
@@ -758,9 +759,8 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
             if res.delta is None:
                 break
             # a destabilising Δ inside the box: a better lower bound; try just above it
-            from .lower import certify as certify_delta
-
-            resid, val = certify_delta(st, st.pad(response_at(abcd, w)), res.delta)
+            m = response(abcd, np.array([w]))[0]
+            _, val = certify_delta(st, st.pad(m), res.delta)
             best.offer_lower(w, float(val), st.unpad_delta(res.delta), strict=True)
             claim = max(claim, val * (1.0 + tol))
             if claim >= sc.beta * (1.0 + tol):
@@ -788,13 +788,6 @@ def _tile_scaling(p) -> tuple:
     if isinstance(p, BoxProof):
         return (p.omega, None, None, p.boxes)
     return (p.omega, *p.raw)
-
-
-def response_at(abcd, w: float) -> np.ndarray:
-    """``M(jω)`` at one frequency (rad/s) of ``(A, B, C, D[, ModalForm])``."""
-    from .certificate import response
-
-    return response(abcd, np.array([float(w)]))[0]
 
 
 @dataclass
@@ -997,6 +990,8 @@ def _vertex_rays(sys, st, bnd, best: _Best, nscan: int = 48) -> None:
     n = st.n
     t_lo = 0.5 / top
     t_hi = 1.0 / best.lo_v if best.lo_v > 0 else 1e3 / top
+    if t_hi <= t_lo:
+        return
 
     def abscissa(t, v):
         poles = closed_loop_poles(sys, np.diag(t * v))
