@@ -38,6 +38,16 @@ ARGS = [
 ]
 
 
+def stop(proc: subprocess.Popen) -> None:
+    """End a server process: terminate, then kill if it has not exited within 20 s."""
+    proc.terminate()
+    try:
+        proc.wait(timeout=20)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait(timeout=10)
+
+
 def free_port() -> int:
     """A TCP port free on 127.0.0.1 now."""
     with socket.socket() as s:
@@ -135,12 +145,7 @@ def jupyterlab(root: Path, timeout: float = 120.0) -> Iterator[Lab]:
                     time.sleep(0.25)
             yield lab
         finally:
-            proc.terminate()
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                proc.kill()
-                proc.wait(timeout=10)
+            stop(proc)
 
 
 def write_notebook(path: Path, *cells: str) -> Path:

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import nbformat
 import pytest
-from browserlab import ARGS, CHROMIUM
+from browserlab import ARGS, CHROMIUM, stop
 from browserlab import free_port as _free_port
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -31,6 +31,14 @@ SET = "Uncertainties for the Flex Satellite with Reaction Wheels"
 INERTIA = "Moments and products of Inertias Ixx, Iyy, Izz"
 
 pytestmark = pytest.mark.browser
+
+#: first lines of a test notebook's cell: this tree's ifl_nb.widgets (worktrees)
+PREAMBLE = (
+    "import sys\n"
+    f"sys.path.insert(0, {str(ROOT / 'tests')!r})\n"
+    "from treeimport import widgets_from_this_tree\n"
+    "widgets_from_this_tree()\n"
+)
 
 
 def _requirements():
@@ -76,11 +84,7 @@ def _voila(folder: Path, port: int, token: str):
             _wait_port(port, proc)
             yield proc
         finally:
-            proc.terminate()
-            try:
-                proc.wait(timeout=20)
-            except subprocess.TimeoutExpired:
-                proc.kill()
+            stop(proc)
 
 
 def _notebook(path: Path, inp: Path, inp2: Path) -> None:
@@ -90,10 +94,7 @@ def _notebook(path: Path, inp: Path, inp2: Path) -> None:
     nb = nbformat.v4.new_notebook()
     nb.cells = [
         nbformat.v4.new_code_cell(
-            "import sys, time\n"
-            f"sys.path.insert(0, {str(ROOT / 'tests')!r})\n"
-            "from treeimport import widgets_from_this_tree\n"
-            "widgets_from_this_tree()  # this tree's ifl_nb.widgets (worktrees)\n"
+            PREAMBLE + "import time\n"
             "import numpy as np\n"
             "import ipywidgets as w\n"
             "from ifl_nb.widgets import open_dialog\n"
@@ -304,11 +305,7 @@ def test_cmg_file_opens_with_whole_labels_and_a_fixed_flex_header(tmp_path):
     nb = nbformat.v4.new_notebook()
     nb.cells = [
         nbformat.v4.new_code_cell(
-            "import sys\n"
-            f"sys.path.insert(0, {str(ROOT / 'tests')!r})\n"
-            "from treeimport import widgets_from_this_tree\n"
-            "widgets_from_this_tree()\n"
-            "from ifl_nb.widgets import open_dialog\n"
+            PREAMBLE + "from ifl_nb.widgets import open_dialog\n"
             f"open_dialog({str(inp)!r}, {CMG!r}, {CMG_SET!r})"
         )
     ]
