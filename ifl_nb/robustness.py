@@ -436,6 +436,81 @@ def pair_names(plant: Any, pairs: list[int]) -> list[str]:
     return [names[k] for k in pairs]
 
 
+def mu_problems(
+    source: Any,
+    vehicle: str | None = None,
+    uncertainties: Any = None,
+    *,
+    modes: Any = None,
+    controller: Any = None,
+    omega: np.ndarray | Mapping[str, np.ndarray] | None = None,
+    **ifl_options: Any,
+) -> dict[str, tuple[ct.StateSpace, list[int], np.ndarray]]:
+    """The μ problems :func:`analyse` solves, without solving them.
+
+    Same arguments as :func:`analyse`.  Returns, per part (e.g. ``"pitch"``, ``"lateral"``),
+    ``(T11, pairs, omega)``: the closed loop from the part's ``w_p`` to its ``z_p``, the
+    indices of its uncertainty pairs, and the frequency grid (rad/s) its analysis starts
+    from.  The structure is one real scalar per pair (``[[-1, 0]] * len(pairs)``).
+    """
+    return _build(source, vehicle, uncertainties, modes, controller, omega, None, {},
+                  ifl_options)[3]  # fmt: skip
+
+
+def _build(source, vehicle, uncertainties, modes, controller, omega, step, timings, ifl_options):
+    """(plant, controller, example, {part: (T11, pairs, omega)}) of :func:`analyse`."""
+    from ifl_nb.ifl import uncertainty_model
+    from ifl_nb.mu.analysis import default_grid
+
+    if step is None:
+
+        def step(f: float, msg: str) -> None:
+            return None
+
+    inp, veh, path = _resolve(source, vehicle, uncertainties, modes)
+    example = find_example(veh)
+    if controller is None:
+        if example is None:
+            raise LookupError(
+                f"no reference example matches vehicle {veh.title!r} and no controller was "
+                "given: pass controller=... (an object with close(plant), e.g. an "
+                "ifl_nb.examples.ExampleController built from your control law)"
+            )
+        step(0.0, "designing the example's controller")
+        controller = example_controller(example, path, inp)
+
+    step(0.02, "building the uncertain plant (IFL)")
+    t0 = time.perf_counter()
+    src = inp if inp is not None else veh
+    # the example's IFL options (e.g. the lifting body's rank threshold), overridable
+    opts = {**getattr(example, "IFL_OPTIONS", {}), **ifl_options}
+    plant = uncertainty_model(
+        src, veh.title if inp is not None else None, uncertainties, modes=modes, **opts
+    )
+    timings["plant"] = time.perf_counter() - t0
+    if plant.n_pairs == 0:
+        raise ValueError(f"vehicle {veh.title!r}: no parameter varies, nothing to analyse")
+
+    step(0.1, f"closing the control loop ({plant.n_pairs} uncertainty pairs)")
+    t0 = time.perf_counter()
+    hook = getattr(example, "parts", None) if example is not None else None
+    problems = hook(plant, controller) if hook is not None else coupled_part(plant, controller)
+    timings["closing"] = time.perf_counter() - t0
+
+    out = {}
+    for name, (t11, pairs) in problems.items():
+        if isinstance(omega, Mapping):
+            om = np.asarray(omega[name], float)
+        elif omega is not None:
+            om = np.asarray(omega, float)
+        elif example is not None and hasattr(example, "frequencies"):
+            om = np.asarray(example.frequencies(t11), float)
+        else:
+            om = default_grid(t11, 100)
+        out[name] = (t11, list(pairs), om)
+    return plant, controller, example, out
+
+
 def coupled_part(plant: Any, ctrl: Any) -> dict[str, tuple[ct.StateSpace, list[int]]]:
     """The default part: the whole coupled vehicle, every pair.
 
@@ -559,9 +634,7 @@ def analyse(
     -------
     RobustnessAnalysis
     """
-    from ifl_nb.ifl import uncertainty_model
     from ifl_nb.mu import robust_stability
-    from ifl_nb.mu.analysis import default_grid
 
     def step(f: float, msg: str) -> None:
         if progress is not None:
@@ -570,49 +643,14 @@ def analyse(
     if mu_options is not None and "certify" in mu_options:
         raise ValueError("analyse: give certify=True/False, not mu_options['certify']")
     timings: dict[str, float] = {}
-    inp, veh, path = _resolve(source, vehicle, uncertainties, modes)
-    example = find_example(veh)
-    if controller is None:
-        if example is None:
-            raise LookupError(
-                f"no reference example matches vehicle {veh.title!r} and no controller was "
-                "given: pass controller=... (an object with close(plant), e.g. an "
-                "ifl_nb.examples.ExampleController built from your control law)"
-            )
-        step(0.0, "designing the example's controller")
-        controller = example_controller(example, path, inp)
-
-    step(0.02, "building the uncertain plant (IFL)")
-    t0 = time.perf_counter()
-    src = inp if inp is not None else veh
-    # the example's IFL options (e.g. the lifting body's rank threshold), overridable
-    opts = {**getattr(example, "IFL_OPTIONS", {}), **ifl_options}
-    plant = uncertainty_model(
-        src, veh.title if inp is not None else None, uncertainties, modes=modes, **opts
+    plant, controller, example, problems = _build(
+        source, vehicle, uncertainties, modes, controller, omega, step, timings, ifl_options
     )
-    timings["plant"] = time.perf_counter() - t0
-    if plant.n_pairs == 0:
-        raise ValueError(f"vehicle {veh.title!r}: no parameter varies, nothing to analyse")
-
-    step(0.1, f"closing the control loop ({plant.n_pairs} uncertainty pairs)")
-    t0 = time.perf_counter()
-    hook = getattr(example, "parts", None) if example is not None else None
-    problems = hook(plant, controller) if hook is not None else coupled_part(plant, controller)
-    timings["closing"] = time.perf_counter() - t0
-
     parts: dict[str, PartResult] = {}
     n = len(problems)
-    for i, (name, (t11, pairs)) in enumerate(problems.items()):
+    for i, (name, (t11, pairs, om)) in enumerate(problems.items()):
         lo, hi = 0.15 + 0.85 * i / n, 0.15 + 0.85 * (i + 1) / n
         t0 = time.perf_counter()
-        if isinstance(omega, Mapping):
-            om = np.asarray(omega[name], float)
-        elif omega is not None:
-            om = np.asarray(omega, float)
-        elif example is not None and hasattr(example, "frequencies"):
-            om = np.asarray(example.frequencies(t11), float)
-        else:
-            om = default_grid(t11, 100)
         labels = [plant.pair_labels[k] for k in pairs]
         blk = np.tile([-1, 0], (len(pairs), 1))
         part = PartResult(name, t11, list(pairs), labels, blk, om, _closed_loop_poles(t11))

@@ -17,7 +17,8 @@ from ifl_nb.frequency import freqresp
 
 from .lower import DET_TOL, LowerResult, certify, lower_bound, zero_frequency_lower
 from .structure import REAL, BlockStructure, delta_blocks, parse_blk
-from .upper import CERT_TOL, Scalings, upper_bound
+from .stacked import supports, upper_stack
+from .upper import CERT_TOL, NEWTON_MIN_N, Scalings, upper_bound
 
 
 @dataclass(frozen=True)
@@ -330,6 +331,26 @@ def _mussv_stack_limited(st, stack, opts):
         return mussv_stack(st, stack, opts)
 
 
+#: frequencies solved together by the stacked Newton solver (:mod:`.stacked`) in a sweep;
+#: ``on_point`` reports arrive chunk by chunk
+STACK_CHUNK = 64
+
+
+def _use_stacked(sc: Scalings, opts: MussvOptions) -> bool:
+    """Stacked Newton for structures of 1 × 1 blocks wherever Newton is the method."""
+    if not supports(sc):
+        return False
+    return bool(opts.newton) if opts.newton is not None else sc.n > NEWTON_MIN_N
+
+
+def _upper_chunk(sc: Scalings, mp: np.ndarray, p_prev, opts: MussvOptions) -> list:
+    p0 = None
+    if opts.warm_start and p_prev is not None:
+        p0 = np.full((mp.shape[0], sc.np), np.nan)
+        p0[0] = p_prev
+    return upper_stack(sc, mp, p0, accuracy=opts.accuracy, chain=opts.warm_start)
+
+
 def mussv_stack(
     st: BlockStructure, stack: np.ndarray, opts: MussvOptions, warm=(None, None), on_point=None
 ) -> dict:
@@ -351,10 +372,18 @@ def mussv_stack(
     amax = np.abs(stack).max(axis=(1, 2))
     real_m = np.abs(stack.imag).max(axis=(1, 2)) <= 1e-13 * np.maximum(amax, 1e-300)
     warm_out = []
+    stacked = opts.upper and _use_stacked(sc, opts)
+    ups: list = []
     for k in range(nw):
         m = mp[k]
         vecs = None
-        if opts.upper:
+        if opts.upper and stacked:
+            if k % STACK_CHUNK == 0:
+                # the next chunk of frequencies at once (Newton on the whole stack), the
+                # first warm-started from the previous chunk's last solution
+                ups = _upper_chunk(sc, mp[k : k + STACK_CHUNK], p_prev, opts)
+            ur = ups[k % STACK_CHUNK]
+        elif opts.upper:
             ur = upper_bound(
                 sc,
                 m,
@@ -363,6 +392,7 @@ def mussv_stack(
                 accuracy=opts.accuracy,
                 newton=opts.newton,
             )
+        if opts.upper:
             bounds[k, 0] = ur.bound
             dall[k], gall[k] = ur.d, ur.g
             lmi[k], fb[k], uit[k] = ur.residual, ur.fallback, ur.iterations

@@ -1,0 +1,118 @@
+"""The stacked Newton D,G solver (ifl_nb.mu.stacked) against finite differences and the
+per-matrix solver, and its use in mussv sweeps."""
+
+import numpy as np
+import pytest
+
+from ifl_nb.frequency import freqresp
+from ifl_nb.mu import mussv
+from ifl_nb.mu.engine import MussvOptions
+from ifl_nb.mu.problems import random_modal_lft
+from ifl_nb.mu.stacked import StackedDG, supports, upper_stack
+from ifl_nb.mu.structure import parse_blk
+from ifl_nb.mu.upper import Scalings, check_lmi, upper_bound
+
+MIXED = [[-1, 0], [1, 0], [-1, 0], [1, 1], [-1, 0]]
+
+
+def _random(k, n, seed):
+    rng = np.random.default_rng(seed)
+    return rng.standard_normal((k, n, n)) + 1j * rng.standard_normal((k, n, n))
+
+
+def test_derivatives_match_finite_differences():
+    sc = Scalings(parse_blk(MIXED))
+    sd = StackedDG(sc)
+    m = _random(3, sc.n, 4)
+    rng = np.random.default_rng(5)
+    p = 0.4 * rng.standard_normal((3, sc.np))
+    tau = np.array([0.3, 0.05, 0.01])
+    _, _, g, h = sd.derivatives(p, m, tau)
+    eps = 1e-5
+    for i in range(sc.np):
+        e = np.zeros(sc.np)
+        e[i] = eps
+        vp = sd.value(p + e, m, tau)[0]
+        vm = sd.value(p - e, m, tau)[0]
+        np.testing.assert_allclose(g[:, i], (vp - vm) / (2 * eps), rtol=1e-5, atol=1e-7)
+        gp = sd.derivatives(p + e, m, tau)[2]
+        gm = sd.derivatives(p - e, m, tau)[2]
+        np.testing.assert_allclose(h[:, :, i], (gp - gm) / (2 * eps), rtol=1e-4, atol=1e-5)
+
+
+def test_only_structures_of_1x1_blocks():
+    assert supports(Scalings(parse_blk(MIXED)))
+    for blk in ([[-2, 0], [-1, 0]], [[2, 2], [-1, 0]], [[1, 0], [2, 0]]):
+        sc = Scalings(parse_blk(blk))
+        assert not supports(sc)
+        with pytest.raises(ValueError, match="1 x 1"):
+            StackedDG(sc)
+
+
+def _sweep(n, nw, seed=1):
+    sys = random_modal_lft(n, nmodes=20, seed=seed)
+    om = np.logspace(-1, 2, nw)
+    return freqresp((sys.A, sys.B, sys.C, sys.D), om, method="direct")
+
+
+def test_stack_equals_per_matrix_newton_and_is_certified():
+    n = 12
+    st = parse_blk([[-1, 0]] * n)
+    sc = Scalings(st)
+    stack = st.pad(_sweep(n, 16))
+    res = upper_stack(sc, stack)
+    for m, r in zip(stack, res, strict=True):
+        one = upper_bound(sc, m, newton=True)
+        # the same method on another path (Cholesky steps where the Hessian is definite)
+        assert abs(r.bound - one.bound) <= 1e-4 * one.bound
+        assert not r.fallback
+        # the certificate, checked here from the returned D and G
+        _, ok = check_lmi(m, r.d, r.g, r.bound**2)
+        assert ok
+        assert r.bound <= np.linalg.norm(m, 2) * (1 + 1e-12)
+
+
+def test_chain_never_worse_and_targets_stop_early():
+    n = 12
+    st = parse_blk([[-1, 0]] * n)
+    sc = Scalings(st)
+    stack = st.pad(_sweep(n, 24, seed=3))
+    plain = np.array([r.bound for r in upper_stack(sc, stack)])
+    chained = np.array([r.bound for r in upper_stack(sc, stack, chain=True)])
+    assert np.all(chained <= plain * (1 + 1e-9))
+    # a target above the optimum stops each matrix before its optimum, never below it
+    res = upper_stack(sc, stack, target=1.5 * plain)
+    got = np.array([r.bound for r in res])
+    assert np.all(got <= 1.5 * plain) and np.all(got >= plain * (1 - 1e-6))
+    assert sum(r.iterations for r in res) < sum(r.iterations for r in upper_stack(sc, stack))
+
+
+def test_zero_matrices_and_warm_rows():
+    st = parse_blk(MIXED)
+    sc = Scalings(st)
+    stack = _random(4, sc.n, 8)
+    stack[2] = 0.0
+    res = upper_stack(sc, stack)
+    assert res[2].bound == 0.0
+    p0 = np.full((4, sc.np), np.nan)
+    p0[1] = res[0].params
+    again = upper_stack(sc, stack, p0)
+    for a, b in zip(res, again, strict=True):
+        assert abs(a.bound - b.bound) <= 1e-5 * max(a.bound, 1e-300)
+
+
+def test_mussv_sweep_uses_the_stack_and_reports_every_point_in_order():
+    n = 14  # above NEWTON_MIN_N: the stacked Newton path
+    stack = _sweep(n, 70)
+    seen = []
+    bnd, info = mussv(stack, [[-1, 0]] * n, opts=MussvOptions(lower=False), on_point=lambda
+                      k, u, lo: seen.append((k, u)))  # fmt: skip
+    assert [k for k, _ in seen] == list(range(70))
+    np.testing.assert_allclose([u for _, u in seen], bnd[:, 0])
+    # the same bounds as the sequential per-matrix Newton sweep (to its accuracy)
+    st = parse_blk([[-1, 0]] * n)
+    sc = Scalings(st)
+    for k in (0, 33, 69):
+        one = upper_bound(sc, st.pad(stack[k]), newton=True)
+        assert bnd[k, 0] <= one.bound * (1 + 1e-4)
+    assert not info.fallback.any()
