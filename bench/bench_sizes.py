@@ -56,7 +56,7 @@ def example_problems():
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             probs = mu_problems(ROOT / "data" / f"{f}.Inp")
-        for name, (t11, pairs, om) in probs.items():
+        for name, (t11, _pairs, om) in probs.items():
             yield f"{f}:{name}", t11, np.asarray(om, float)
 
 

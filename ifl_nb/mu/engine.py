@@ -16,8 +16,8 @@ from threadpoolctl import threadpool_limits
 from ifl_nb.frequency import freqresp
 
 from .lower import DET_TOL, LowerResult, certify, lower_bound, zero_frequency_lower
-from .structure import REAL, BlockStructure, delta_blocks, parse_blk
 from .stacked import supports, upper_stack
+from .structure import REAL, BlockStructure, delta_blocks, parse_blk
 from .upper import CERT_TOL, NEWTON_MIN_N, Scalings, upper_bound
 
 
