@@ -134,7 +134,9 @@ def test_vertex_destabilising_delta_found_on_the_lifting_body_pitch_loop():
     for _ in range(30):
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if unstable_at(mid) else (mid, hi)
-    assert r.margin_lower <= lo * (1 + 1e-9)
+    # the referee's bracket is [lo, hi] (30 halvings of [1, 50]: 4.6e-8 wide); a certified
+    # lower end may lie anywhere below the unstable scale hi
+    assert r.margin_lower <= hi * (1 + 1e-12)
     assert r.margin_upper <= hi * (1 + 1e-3)  # the vertex Δ (the referee samples the corners)
     assert r.margin_upper / r.margin_lower - 1 <= 0.01
     assert abs(r.closed_loop_pole.real) < 1e-6

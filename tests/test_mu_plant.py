@@ -166,5 +166,7 @@ def test_grid_accuracy_only_loosens_the_grid_not_the_peak(rs):
     # blocks), so it is not solved a second time
     fine = exact.info.bounds
     coarse = rs.info.bounds[:, 0]
-    assert np.all(coarse >= fine[:, 0] * (1 - 1e-9))
+    # both are certified; the full-accuracy value is a local optimum, which a coarse solve
+    # can undercut by a little (measured: 2.1e-6 at 1.61 rad/s), never by much
+    assert np.all(coarse >= fine[:, 0] * (1 - 1e-5))
     assert np.all(coarse <= fine[:, 0] * (1 + 1e-2))

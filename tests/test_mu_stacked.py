@@ -116,3 +116,69 @@ def test_mussv_sweep_uses_the_stack_and_reports_every_point_in_order():
         one = upper_bound(sc, st.pad(stack[k]), newton=True)
         assert bnd[k, 0] <= one.bound * (1 + 1e-4)
     assert not info.fallback.any()
+
+
+# ----------------------------------------------------------- polish (issue 17, item 4)
+@pytest.fixture(scope="module")
+def satellite_t11():
+    import warnings
+
+    from ifl_nb.examples import data_path
+    from ifl_nb.robustness import mu_problems
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        (t11, pairs, om), = mu_problems(data_path("Satellite_RW.Inp")).values()
+    return t11, len(pairs), np.asarray(om, float)
+
+
+def test_polished_bound_is_start_independent_on_the_satellite(satellite_t11):
+    """At frequencies of the satellite's T11 where Newton's bound depends on its start, the
+    method of centers gives the same certified bound (within 0.5 %) from the Perron start,
+    Newton's end point and random starts, and no more than AB13MD's + 0.1 %."""
+    import slycot
+
+    from ifl_nb.mu.upper import centers_upper
+
+    t11, n, _ = satellite_t11
+    om = np.array([4.08, 6.27, 25.3])
+    m = freqresp((t11.A, t11.B, t11.C, t11.D), om, method="direct")
+    st = parse_blk([[-1, 0]] * n)
+    sc = Scalings(st)
+    mp = st.pad(m)
+    newton = upper_stack(sc, mp, accuracy=1e-3)
+    rng = np.random.default_rng(3)
+    spread = []
+    for k in range(om.size):
+        starts = [np.full(sc.np, np.nan), newton[k].params]
+        starts += [newton[k].params + rng.normal(0, 1.0, sc.np) for _ in range(2)]
+        vals = []
+        for p0 in starts:
+            r = centers_upper(sc, mp[k], p0, 1e-3)
+            assert check_lmi(mp[k], r.d, r.g, r.bound**2)[1] and not r.fallback
+            vals.append(r.bound)
+        vals = np.array(vals)
+        spread.append(vals.max() / vals.min() - 1)
+        ab = slycot.ab13md(m[k], np.ones(n, dtype=int), np.ones(n, dtype=int))[0]
+        assert vals.max() <= ab * (1 + 1e-3)
+    assert max(spread) <= 5e-3
+
+
+def test_mussv_polishes_the_sweep_maximum(satellite_t11):
+    """mussv re-solves the largest stacked-Newton bound by the method of centers: the
+    reported maximum is a polished point, no higher than the unpolished sweep's, and equal
+    to a fresh method-of-centers solve there within 0.5 %."""
+    from ifl_nb.mu.upper import centers_upper
+
+    t11, n, om = satellite_t11
+    m = freqresp((t11.A, t11.B, t11.C, t11.D), om, method="direct")
+    blk = [[-1, 0]] * n
+    plain, _ = mussv(m, blk, opts=MussvOptions(lower=False, accuracy=1e-3, polish=0))
+    bnd, info = mussv(m, blk, opts=MussvOptions(lower=False, accuracy=1e-3))
+    k = int(np.argmax(bnd[:, 0]))
+    assert info.polished[k] and 1 <= info.polished.sum() <= 8
+    assert np.all(bnd[:, 0] <= plain[:, 0])
+    assert bnd[:, 0].max() <= plain[:, 0].max()
+    sc = Scalings(parse_blk(blk))
+    fresh = centers_upper(sc, m[k], np.full(sc.np, np.nan), 1e-3).bound
+    assert bnd[k, 0] == pytest.approx(fresh, rel=5e-3)

@@ -18,7 +18,7 @@ from ifl_nb.frequency import freqresp
 from .lower import DET_TOL, LowerResult, certify, lower_bound, zero_frequency_lower
 from .stacked import supports, upper_stack
 from .structure import REAL, BlockStructure, delta_blocks, parse_blk
-from .upper import CERT_TOL, NEWTON_MIN_N, Scalings, upper_bound
+from .upper import CERT_TOL, NEWTON_MIN_N, Scalings, centers_upper, upper_bound
 
 
 @dataclass(frozen=True)
@@ -54,6 +54,11 @@ class MussvOptions:
         start and the better is kept, with either method.  Newton there is 5-8x quicker
         than L-BFGS-B but not as tight: on 3-block problems up to 2.5 % above it at some
         frequencies (0.13-0.34 % on random modal problems), so it is not the default.
+    polish : int
+        Structures solved by the stacked Newton solver (1 × 1 blocks above
+        ``NEWTON_MIN_N``): per chunk of ``STACK_CHUNK`` frequencies, at most this many
+        re-solves of the largest bound by the method of centers (:func:`polish`); 0 turns
+        them off.  ``MussvInfo.polished`` marks the frequencies re-solved.
     """
 
     upper: bool = True
@@ -65,6 +70,7 @@ class MussvOptions:
     warm_start: bool = True
     workers: int = 1
     newton: bool | None = None
+    polish: int = 8
 
     def __post_init__(self) -> None:
         if self.newton is not None and not isinstance(self.newton, bool):
@@ -76,7 +82,7 @@ class MussvOptions:
         acc = float(self.accuracy)
         if not (np.isfinite(acc) and 0 < acc < 1):
             raise ValueError(f"MussvOptions: accuracy must be in (0, 1), got {self.accuracy!r}")
-        for name, low in (("maxiter", 1), ("restarts", 0), ("workers", 0)):
+        for name, low in (("maxiter", 1), ("restarts", 0), ("workers", 0), ("polish", 0)):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int | np.integer) or v < low:
                 raise ValueError(f"MussvOptions: {name} must be an integer >= {low}, got {v!r}")
@@ -114,6 +120,9 @@ class MussvInfo:
         ``σ_min(I - M Δ) / (1 + σ̄(M Δ))``; ≤ ``det_tol`` when a lower bound is reported.
     fallback : ndarray of bool
         True where the D,G certificate failed and the safe σ̄(D M D⁻¹) was returned.
+    polished : ndarray of bool
+        True where the stacked Newton bound was re-solved by the method of centers
+        (``MussvOptions.polish``; the better certified bound is reported).
     upper_iterations, lower_iterations : ndarray of int
     lmi_tol, det_tol : float
         The tolerances of the two checks.
@@ -130,6 +139,7 @@ class MussvInfo:
     lmi_residual: np.ndarray = field(repr=False)
     det_residual: np.ndarray = field(repr=False)
     fallback: np.ndarray = field(repr=False)
+    polished: np.ndarray = field(repr=False)
     upper_iterations: np.ndarray = field(repr=False)
     lower_iterations: np.ndarray = field(repr=False)
     warm: list = field(default_factory=list, repr=False)  # per frequency (params, Q)
@@ -265,6 +275,7 @@ def mussv(
         lmi_residual=res["lmi"],
         det_residual=res["det"],
         fallback=res["fallback"],
+        polished=res["polished"],
         upper_iterations=res["uit"],
         lower_iterations=res["lit"],
         warm=res["warm"],
@@ -343,12 +354,53 @@ def _use_stacked(sc: Scalings, opts: MussvOptions) -> bool:
     return bool(opts.newton) if opts.newton is not None else sc.n > NEWTON_MIN_N
 
 
-def _upper_chunk(sc: Scalings, mp: np.ndarray, p_prev, opts: MussvOptions) -> list:
+def _upper_chunk(sc: Scalings, mp: np.ndarray, p_prev, opts: MussvOptions):
+    """Stacked Newton bounds of a chunk, its maxima polished (see :func:`polish`)."""
     p0 = None
     if opts.warm_start and p_prev is not None:
         p0 = np.full((mp.shape[0], sc.np), np.nan)
         p0[0] = p_prev
-    return upper_stack(sc, mp, p0, accuracy=opts.accuracy, chain=opts.warm_start)
+    ups = upper_stack(sc, mp, p0, accuracy=opts.accuracy, chain=opts.warm_start)
+    return polish(sc, mp, ups, opts.polish, opts.accuracy)
+
+
+#: relative drop below which a re-solved maximum ends :func:`polish`
+POLISH_TOL = 5e-3
+
+
+def polish(sc: Scalings, mp: np.ndarray, ups: list, limit: int, accuracy: float):
+    """Re-solve the largest Newton bounds of a chunk by the method of centers.
+
+    Newton's method on the (log T, Ĝ) parameters is fast but can stop far above the D,G
+    optimum on ill-conditioned structures (the satellite's T11: up to 2.6x the method of
+    centers' bound at some frequencies, from some starts only); the method of centers works
+    on (D, G), where the bound is quasiconvex, and ends within 3e-6 of the same value from
+    the Perron start and from Newton's end point (measured on the satellite's 20 grid
+    points).  It costs 0.2-1.7 s per point at 27 blocks, so only the chunk's maximum is
+    re-solved, and again the new maximum while the re-solve lowered the bound by more than
+    ``POLISH_TOL``, at most ``limit`` times.  The lower certified bound of the two is kept.
+
+    Returns
+    -------
+    ups : list of UpperResult
+    done : ndarray of bool
+        The points re-solved.
+    """
+    done = np.zeros(len(ups), bool)
+    bounds = np.array([u.bound for u in ups])
+    for _ in range(min(limit, len(ups))):
+        k = int(np.argmax(bounds))
+        if done[k] or bounds[k] <= 0:
+            break
+        done[k] = True
+        r = centers_upper(sc, mp[k], ups[k].params, accuracy)
+        drop = 1.0 - r.bound / bounds[k]
+        if r.bound < bounds[k]:
+            ups[k] = r
+            bounds[k] = r.bound
+        if drop < POLISH_TOL:
+            break
+    return ups, done
 
 
 def mussv_stack(
@@ -366,6 +418,7 @@ def mussv_stack(
     lmi = np.full(nw, np.nan)
     det = np.full(nw, np.nan)
     fb = np.zeros(nw, bool)
+    pol = np.zeros(nw, bool)
     uit = np.zeros(nw, int)
     lit = np.zeros(nw, int)
     p_prev, q_prev = warm
@@ -381,7 +434,8 @@ def mussv_stack(
             if k % STACK_CHUNK == 0:
                 # the next chunk of frequencies at once (Newton on the whole stack), the
                 # first warm-started from the previous chunk's last solution
-                ups = _upper_chunk(sc, mp[k : k + STACK_CHUNK], p_prev, opts)
+                ups, done = _upper_chunk(sc, mp[k : k + STACK_CHUNK], p_prev, opts)
+                pol[k : k + STACK_CHUNK] = done
             ur = ups[k % STACK_CHUNK]
         elif opts.upper:
             ur = upper_bound(
@@ -440,6 +494,7 @@ def mussv_stack(
         lmi=lmi,
         det=det,
         fallback=fb,
+        polished=pol,
         uit=uit,
         lit=lit,
     )

@@ -442,6 +442,28 @@ WARM_GAP = 0.05
 CENTERS_ACCURACY = 1e-4
 
 
+def centers_upper(sc: Scalings, m: np.ndarray, p0: np.ndarray, accuracy: float) -> UpperResult:
+    """D,G upper bound of one padded matrix by the method of centers, started at ``p0``.
+
+    The start-independent solve (the bound is quasiconvex in (D, G)) behind
+    :func:`ifl_nb.mu.engine.polish`; ``p0`` is a Newton or neighbour's parameter vector
+    (normalised as by :func:`upper_bound`).  Certified like every bound here.
+    """
+    scale = np.linalg.norm(m, 2)
+    if scale == 0:
+        return upper_bound(sc, m)
+    scale = scale * float(np.linalg.norm(sc.mhat(sc.perron(m / scale), m / scale), 2))
+    mn = m / scale
+    p = np.asarray(p0, float)
+    if not np.all(np.isfinite(p)):
+        p = sc.perron(mn)
+    # the stopping rule of the centres (ν·gap ≤ accuracy·value) can fire on a plateau of
+    # an ill-conditioned problem: from Newton's end point on the satellite's T11(4.08 rad/s)
+    # it stopped at 0.1678 with accuracy 1e-3 and reached 0.12268 (the Perron start's
+    # value) with 1e-4
+    return _upper_centers(sc, m, mn, scale, p, min(accuracy, CENTERS_ACCURACY), warm=True)
+
+
 def _upper_centers(sc, m, mn, scale, p, accuracy, warm=False) -> UpperResult:
     """:func:`upper_bound` for structures with full D or G blocks (method of centers)."""
     from .centers import centers_dg, to_params
