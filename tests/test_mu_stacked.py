@@ -128,7 +128,7 @@ def satellite_t11():
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        (t11, pairs, om), = mu_problems(data_path("Satellite_RW.Inp")).values()
+        ((t11, pairs, om),) = mu_problems(data_path("Satellite_RW.Inp")).values()
     return t11, len(pairs), np.asarray(om, float)
 
 
