@@ -70,16 +70,11 @@ def test_repeated_real_full_scalings():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(
-    strict=True,
-    reason="measured on the corrected CMG model (63 pairs, the example's IFL options): ours "
-    "0.30305 against AB13MD's 0.30263 at 17.5 rad/s (+0.14 %, target 0.1 %); the Newton D,G "
-    "bound stalls on this ill-conditioned structure (mu-engine issue)",
-)
 def test_upper_near_ab13md_on_the_cmg_spacecraft():
     # a hard, ill-conditioned case from the examples: the four-CMG spacecraft's T11 (85 real
-    # scalar pairs) at 17.5 rad/s.  With 40 Newton steps per smoothing level the bound
-    # stalled 1.8 % above AB13MD's (0.3610 against 0.3545).
+    # scalar pairs; 63 on the corrected model) at 17.5 rad/s.  Newton alone stalled above
+    # AB13MD's bound (0.30305 against 0.30263, +0.14 %); the method-of-centers polish of
+    # the maximum (MussvOptions.polish) gives 0.30230 (-0.11 %).
     import warnings
 
     import control as ct
@@ -95,3 +90,4 @@ def test_upper_near_ab13md_on_the_cmg_spacecraft():
     ref = _ab13md(m, ["r"] * m.shape[0])
     assert bnd[0] <= ref * (1 + 1e-3)
     assert info.lmi_residual[0] <= info.lmi_tol and not info.fallback[0]
+    assert info.polished[0]

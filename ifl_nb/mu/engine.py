@@ -18,7 +18,7 @@ from ifl_nb.frequency import freqresp
 from .lower import DET_TOL, LowerResult, certify, lower_bound, zero_frequency_lower
 from .stacked import supports, upper_stack
 from .structure import REAL, BlockStructure, delta_blocks, parse_blk
-from .upper import CERT_TOL, NEWTON_MIN_N, Scalings, centers_upper, upper_bound
+from .upper import CERT_TOL, Scalings, centers_upper, upper_bound
 
 
 @dataclass(frozen=True)
@@ -48,15 +48,14 @@ class MussvOptions:
         for long sweeps of large structures (process start-up and data transfer cost
         ~0.1 s).
     newton : bool or None
-        Scalar structures: Newton's method for the D,G bound (True) or L-BFGS-B (False);
-        None: by size (Newton above ``ifl_nb.mu.upper.NEWTON_MIN_N`` blocks).  Up to that
-        size, a warm-started frequency is solved from the warm start and from the Perron
-        start and the better is kept, with either method.  Newton there is 5-8x quicker
-        than L-BFGS-B but not as tight: on 3-block problems up to 2.5 % above it at some
-        frequencies (0.13-0.34 % on random modal problems), so it is not the default.
+        Structures of 1 × 1 blocks: Newton's method for the D,G bound (True; the stacked
+        solver of :mod:`ifl_nb.mu.stacked` for 1 × 1 blocks, all frequencies of a chunk
+        at once) or L-BFGS-B per frequency (False); None: by size (stacked Newton from
+        ``STACKED_MIN_N`` blocks, where it is 10-20x quicker than L-BFGS-B and within
+        4.2e-4 of AB13MD; per-point L-BFGS-B below, where a warm-started frequency is
+        solved from the warm start and from the Perron start and the better is kept).
     polish : int
-        Structures solved by the stacked Newton solver (1 × 1 blocks above
-        ``NEWTON_MIN_N``): per chunk of ``STACK_CHUNK`` frequencies, at most this many
+        Stacked Newton sweeps: per chunk of ``STACK_CHUNK`` frequencies, at most this many
         re-solves of the largest bound by the method of centers (:func:`polish`); 0 turns
         them off.  ``MussvInfo.polished`` marks the frequencies re-solved.
     """
@@ -347,11 +346,20 @@ def _mussv_stack_limited(st, stack, opts):
 STACK_CHUNK = 64
 
 
+#: structures of 1 × 1 blocks of padded size at least this go to the stacked Newton solver
+#: (with the polish) by default.  Measured per frequency against AB13MD on
+#: ``random_modal_lft(n, nmodes=50)``, seeds 1-3, 64 frequencies: n = 5, 8, 10 stacked
+#: 2.1-4.8 ms, at most 4.2e-4 above AB13MD at any point and 9e-7 at the peak; L-BFGS-B per
+#: point 30-66 ms, 1.6e-7 above.  At n = 3 the stacked bound was up to 1.4 % above AB13MD at
+#: some points (L-BFGS-B up to 9 %, with equal peaks), so small structures stay per point.
+STACKED_MIN_N = 5
+
+
 def _use_stacked(sc: Scalings, opts: MussvOptions) -> bool:
     """Stacked Newton for structures of 1 × 1 blocks wherever Newton is the method."""
     if not supports(sc):
         return False
-    return bool(opts.newton) if opts.newton is not None else sc.n > NEWTON_MIN_N
+    return bool(opts.newton) if opts.newton is not None else sc.n >= STACKED_MIN_N
 
 
 def _upper_chunk(sc: Scalings, mp: np.ndarray, p_prev, opts: MussvOptions):
