@@ -214,3 +214,27 @@ def test_branch_raises_a_weak_lower_bound(plant, plain):
     assert np.min(np.abs(poles - 1j * w)) <= 1e-6 * max(1.0, w)
     # and no bound is proven below a destabilising Δ
     assert summary.beta >= val
+
+
+def test_batched_and_box_by_box_proofs_agree(m_gap, mu_gap, monkeypatch):
+    """Structures of 1 x 1 blocks solve their boxes in chunks (stacked Newton); others one
+    box at a time.  Forced onto the box-by-box loop, the same problem gives the same
+    verdicts at 1.02 and 0.98 x the exact real μ, and both proofs tile the box with leaves
+    that re-check."""
+    import ifl_nb.mu.branch as br
+
+    st = parse_blk(BLK)
+    mp = st.pad(m_gap)
+    out = {}
+    for batched in (True, False):
+        if not batched:
+            monkeypatch.setattr(br, "supports", lambda sc: False)
+        up = prove_mu_below(m_gap, BLK, 1.02 * mu_gap, max_nodes=5000)
+        down = prove_mu_below(m_gap, BLK, 0.98 * mu_gap, max_nodes=400)
+        assert up.proven and not down.proven and down.reason == "destabilising"
+        assert all(check_leaf(st, mp, up.beta, leaf) for leaf in up.leaves)
+        vol = sum(np.prod(2 * leaf.radius) for leaf in up.leaves)
+        assert vol == pytest.approx((2 / up.beta) ** N, rel=1e-12)
+        out[batched] = up.nodes
+    # the same tree up to the order of the solves (a box's scalings may differ slightly)
+    assert 0.5 <= out[True] / out[False] <= 2.0

@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .stacked import supports, upper_stack
 from .structure import REAL, BlockStructure
 from .upper import Scalings, check_lmi, upper_bound
 
@@ -248,6 +249,11 @@ def prove_upper(
     if not 0.0 < leaf_level <= 1.0 - LEAF_MARGIN:
         raise ValueError(f"prove_upper: leaf_level must be in (0, 1 - {LEAF_MARGIN}]")
     thr = leaf_level**2
+    if supports(sc):
+        return _prove_stacked(
+            st, sc, m, beta, stack, max_nodes, accuracy, keep_leaves, search_every,
+            leaf_level, early_stop,
+        )  # fmt: skip
     while stack:
         centre, radius, dg, p = stack.pop()
         nodes += 1
@@ -293,17 +299,94 @@ def prove_upper(
                 return BranchResult(False, beta, "destabilising", nodes, solves, leaves, delta)
         if nreal == 0:
             return BranchResult(False, beta, "budget", nodes, solves, leaves)
-        sens = _sensitivity(st, n_mat, rdiag, res.d, res.g, nreal)
-        if not np.all(np.isfinite(sens)) or np.all(sens <= 0):
-            sens = radius.copy()
-        k = int(np.argmax(sens))
-        half = 0.5 * radius[k]
-        for sgn in (1.0, -1.0):
-            c2 = centre.copy()
-            r2 = radius.copy()
-            c2[k] += sgn * half
-            r2[k] = half
-            stack.append((c2, r2, (res.d, res.g), res.params))
+        stack.extend(_children(st, n_mat, rdiag, res, centre, radius, nreal))
+    return BranchResult(True, beta, "proven", nodes, solves, leaves)
+
+
+def _children(st, n_mat, rdiag, res, centre, radius, nreal):
+    """The two halves of a failed box along its most sensitive real block."""
+    sens = _sensitivity(st, n_mat, rdiag, res.d, res.g, nreal)
+    if not np.all(np.isfinite(sens)) or np.all(sens <= 0):
+        sens = radius.copy()
+    k = int(np.argmax(sens))
+    half = 0.5 * radius[k]
+    out = []
+    for sgn in (1.0, -1.0):
+        c2 = centre.copy()
+        r2 = radius.copy()
+        c2[k] += sgn * half
+        r2[k] = half
+        out.append((c2, r2, (res.d, res.g), res.params))
+    return out
+
+
+#: boxes solved together by the stacked Newton solver in :func:`prove_upper` (the last
+#: ones pushed, so the tree is still explored depth first chunk by chunk)
+BOX_CHUNK = 64
+
+
+def _prove_stacked(
+    st, sc, m, beta, stack, max_nodes, accuracy, keep_leaves, search_every, leaf_level,
+    early_stop,
+) -> BranchResult:  # fmt: skip
+    """:func:`prove_upper` for structures of 1 × 1 blocks: the D,G solves of up to
+    ``BOX_CHUNK`` boxes at a time by :func:`ifl_nb.mu.stacked.upper_stack`.
+
+    The same tests and outcomes as the box-by-box loop; the boxes of a chunk are examined
+    before any of their children, and the budget counts boxes examined.
+    """
+    nreal = len(real_blocks(st))
+    thr = leaf_level**2
+    nodes = solves = fails = 0
+    leaves: list[Leaf] = []
+    while stack:
+        take = min(BOX_CHUNK, len(stack), max_nodes - nodes)
+        if take <= 0:
+            return BranchResult(False, beta, "budget", nodes, solves, leaves)
+        batch = stack[-take:][::-1]
+        del stack[-take:]
+        pending = []
+        for centre, radius, dg, p in batch:
+            nodes += 1
+            try:
+                a, n_mat, rdiag = box_matrices(st, m, beta, centre, radius)
+            except np.linalg.LinAlgError:
+                return BranchResult(
+                    False, beta, "singular", nodes, solves, leaves, _delta_of(st, centre, None)
+                )
+            mp = n_mat * rdiag[None, :]
+            well = np.linalg.cond(a) <= COND_MAX
+            if dg is not None and well and check_lmi(mp, dg[0], dg[1], thr)[1]:
+                # the parent's scalings often certify a child outright
+                if keep_leaves:
+                    leaves.append(Leaf(centre, radius, dg[0], dg[1], p))
+                continue
+            pending.append((centre, radius, n_mat, rdiag, mp, p, well))
+        if not pending:
+            continue
+        mps = np.stack([x[4] for x in pending])
+        p0 = np.full((len(pending), sc.np), np.nan)
+        for j, x in enumerate(pending):
+            if x[5] is not None:
+                p0[j] = x[5]
+        target = np.full(len(pending), leaf_level - LEAF_MARGIN) if early_stop else None
+        ups = upper_stack(sc, mps, p0, accuracy=accuracy, target=target)
+        solves += len(pending)
+        children = []
+        for (centre, radius, n_mat, rdiag, mp, _, well), res in zip(pending, ups, strict=True):
+            if res.bound <= leaf_level and not res.fallback and well:
+                if keep_leaves:
+                    leaves.append(Leaf(centre, radius, res.d, res.g, res.params))
+                continue
+            fails += 1
+            if search_every and (fails - 1) % search_every == 0:
+                delta = _search_box(st, m, mp, beta, centre, radius, res)
+                if delta is not None:
+                    return BranchResult(False, beta, "destabilising", nodes, solves, leaves, delta)
+            if nreal == 0:
+                return BranchResult(False, beta, "budget", nodes, solves, leaves)
+            children.extend(_children(st, n_mat, rdiag, res, centre, radius, nreal))
+        stack.extend(children[::-1])
     return BranchResult(True, beta, "proven", nodes, solves, leaves)
 
 
