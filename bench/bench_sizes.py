@@ -44,7 +44,11 @@ def ab13md(m: np.ndarray) -> tuple[float, float]:
 
     n = m.shape[0]
     t = time.perf_counter()
-    bound = slycot.ab13md(m, np.ones(n, dtype=int), np.ones(n, dtype=int))[0]
+    try:
+        bound = slycot.ab13md(m, np.ones(n, dtype=int), np.ones(n, dtype=int))[0]
+    except slycot.exceptions.SlycotArithmeticError:
+        # seen at 100 blocks: "Error in eigenvalue or singular value computation"
+        return np.nan, time.perf_counter() - t
     return float(bound), time.perf_counter() - t
 
 
@@ -70,9 +74,23 @@ def run(label: str, sys, omega: np.ndarray, ab_max: int) -> dict:
         t_ours = (time.perf_counter() - t) / omega.size
         ipk = int(np.argmax(bnd[:, 0]))
         k = omega.size if n <= 30 else ab_max
-        pts = np.unique(np.r_[ipk, np.linspace(0, omega.size - 1, max(k - 1, 1)).astype(int)])
-        pts = pts[:k] if ipk in pts[:k] else np.r_[ipk, pts[: k - 1]]
-        ref, tref = zip(*(ab13md(m[i]) for i in pts), strict=True)
+        # the peak first, then k - 1 evenly spaced frequencies, then the others in order,
+        # until k calls of AB13MD succeed (it can fail with an arithmetic error)
+        spaced = np.linspace(0, omega.size - 1, max(k - 1, 1)).astype(int)
+        order = np.r_[ipk, spaced, np.arange(omega.size)]
+        order = order[np.sort(np.unique(order, return_index=True)[1])]
+        pts, ref, tref, failed = [], [], [], 0
+        for i in order:
+            if len(pts) == k:
+                break
+            b, tt = ab13md(m[i])
+            if np.isfinite(b):
+                pts.append(int(i))
+                ref.append(b)
+                tref.append(tt)
+            else:
+                failed += 1
+        pts = np.asarray(pts, int)
     ref = np.asarray(ref)
     t_ab = float(np.mean(tref))
     excess = float(np.max((bnd[pts, 0] - ref) / ref))
@@ -88,11 +106,12 @@ def run(label: str, sys, omega: np.ndarray, ab_max: int) -> dict:
         excess=excess,
         peak=float(bnd[ipk, 0]),
         fallback=int(info.fallback.sum()),
+        ab_failed=failed,
     )
     print(
         f"{label:>24} {n:4d} {sys.nstates:6d} {omega.size:4d} {1e3 * t_ours:10.2f} "
         f"{1e3 * t_ab:11.2f} {len(pts):4d} {row['ratio']:7.1f}x {excess:+10.2e} "
-        f"{row['peak']:9.5f}",
+        f"{row['peak']:9.5f}" + (f"  (AB13MD failed at {failed} more)" if failed else ""),
         flush=True,
     )
     return row
