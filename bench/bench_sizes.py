@@ -7,14 +7,16 @@ Problems (issue 17, item 5):
 * the four reference examples' T11s (every part of ``ifl_nb.robustness.mu_problems`` for
   the files in ``data/``: one real scalar per IFL pair), on each part's own grid.
 
-Ours: ``mussv(..., opts=MussvOptions(lower=False))`` on the sweep (the way every analysis
-calls it; structures of 1 x 1 blocks above ``NEWTON_MIN_N`` go to the stacked Newton solver
-of ``ifl_nb.mu.stacked``), time per frequency = sweep time / frequencies.  Peer, in the same
-run and process, one BLAS thread for both: AB13MD at the sweep's peak and at evenly spaced
-frequencies (all of them up to 30 blocks, a few above, where one call takes seconds to
-minutes).  Printed per problem: per-frequency time of each, the ratio AB13MD / ours, and the
-largest relative excess of our bound over AB13MD's on the common frequencies (target:
-ratio >= 20, excess <= +1e-3).
+Ours: ``mussv(..., opts=MussvOptions(lower=False))`` on the sweep, at the default accuracy
+(1e-7) and at ``accuracy=1e-3``, the ``grid_accuracy`` at which ``robust_stability`` solves
+its grid and peak search (both printed; structures of at least ``STACKED_MIN_N`` 1 x 1
+blocks go to the stacked Newton solver of ``ifl_nb.mu.stacked``); time per frequency =
+sweep time / frequencies.  Peer, in the same run and process, one BLAS thread for both:
+AB13MD at the sweep's peak and at evenly spaced frequencies (all of them up to 30 blocks, a
+few above, where one call takes seconds to minutes; calls that fail with an arithmetic
+error are skipped and counted).  Printed per problem and accuracy: per-frequency time, the
+ratio AB13MD / ours, and the largest relative excess of our bound over AB13MD's on the
+common frequencies (targets: ratio >= 20, excess <= +1e-3).
 
 Usage: python bench/bench_sizes.py [--sizes 10 20 30 61 100] [--examples] [--nw 64]
        [--ab-max 4]
@@ -36,6 +38,8 @@ from ifl_nb.mu.engine import MussvOptions
 from ifl_nb.mu.problems import random_modal_lft
 
 ROOT = Path(__file__).resolve().parent.parent
+#: the accuracy of robust_stability's grid and peak search (its ``grid_accuracy``)
+GRID_ACCURACY = 1e-3
 FILES = ("Lifting_Body", "Shuttle_Stg2", "Satellite_RW", "FlexSc_4CMG")
 
 
@@ -72,6 +76,9 @@ def run(label: str, sys, omega: np.ndarray, ab_max: int) -> dict:
         t = time.perf_counter()
         bnd, info = mussv(m, blk, opts=MussvOptions(lower=False))
         t_ours = (time.perf_counter() - t) / omega.size
+        t = time.perf_counter()
+        bnd3, _ = mussv(m, blk, opts=MussvOptions(lower=False, accuracy=GRID_ACCURACY))
+        t_grid = (time.perf_counter() - t) / omega.size
         ipk = int(np.argmax(bnd[:, 0]))
         k = omega.size if n <= 30 else ab_max
         # the peak first, then k - 1 evenly spaced frequencies, then the others in order,
@@ -94,6 +101,7 @@ def run(label: str, sys, omega: np.ndarray, ab_max: int) -> dict:
     ref = np.asarray(ref)
     t_ab = float(np.mean(tref))
     excess = float(np.max((bnd[pts, 0] - ref) / ref))
+    excess3 = float(np.max((bnd3[pts, 0] - ref) / ref))
     row = dict(
         label=label,
         n=n,
@@ -104,14 +112,18 @@ def run(label: str, sys, omega: np.ndarray, ab_max: int) -> dict:
         n_ab=len(pts),
         ratio=t_ab / t_ours,
         excess=excess,
+        t_grid=t_grid,
+        ratio_grid=t_ab / t_grid,
+        excess_grid=excess3,
         peak=float(bnd[ipk, 0]),
         fallback=int(info.fallback.sum()),
         ab_failed=failed,
     )
     print(
-        f"{label:>24} {n:4d} {sys.nstates:6d} {omega.size:4d} {1e3 * t_ours:10.2f} "
-        f"{1e3 * t_ab:11.2f} {len(pts):4d} {row['ratio']:7.1f}x {excess:+10.2e} "
-        f"{row['peak']:9.5f}" + (f"  (AB13MD failed at {failed} more)" if failed else ""),
+        f"{label:>24} {n:4d} {sys.nstates:6d} {omega.size:4d} {1e3 * t_ab:11.2f} {len(pts):4d} "
+        f"{1e3 * t_ours:9.2f} {row['ratio']:7.1f}x {excess:+9.2e} "
+        f"{1e3 * t_grid:9.2f} {row['ratio_grid']:7.1f}x {excess3:+9.2e} {row['peak']:9.5f}"
+        + (f"  (AB13MD failed at {failed} more)" if failed else ""),
         flush=True,
     )
     return row
@@ -126,8 +138,9 @@ def main(argv=None) -> None:
     ap.add_argument("--seed", type=int, default=1)
     args = ap.parse_args(argv)
     print(
-        f"{'problem':>24} {'blk':>4} {'states':>6} {'nw':>4} {'ours ms/pt':>10} "
-        f"{'AB13MD ms/pt':>11} {'#AB':>4} {'ratio':>8} {'excess':>10} {'peak':>9}"
+        f"{'problem':>24} {'blk':>4} {'states':>6} {'nw':>4} {'AB13MD ms':>11} {'#AB':>4} "
+        f"{'1e-7: ms':>9} {'ratio':>8} {'excess':>9} {'1e-3: ms':>9} {'ratio':>8} "
+        f"{'excess':>9} {'peak':>9}"
     )
     rows = []
     for n in args.sizes:
@@ -136,12 +149,14 @@ def main(argv=None) -> None:
     if args.examples:
         for label, t11, om in example_problems():
             rows.append(run(label, t11, om, args.ab_max))
-    worst = min(rows, key=lambda r: r["ratio"])
-    print(
-        f"summary: ratio AB13MD/ours min {worst['ratio']:.1f}x ({worst['label']}), "
-        f"max {max(r['ratio'] for r in rows):.1f}x; excess over AB13MD max "
-        f"{max(r['excess'] for r in rows):+.2e}; fallbacks {sum(r['fallback'] for r in rows)}"
-    )
+    for key, acc in (("", "1e-7"), ("_grid", "1e-3")):
+        worst = min(rows, key=lambda r, k=key: r["ratio" + k])
+        print(
+            f"summary (accuracy {acc}): ratio AB13MD/ours min {worst['ratio' + key]:.1f}x "
+            f"({worst['label']}), max {max(r['ratio' + key] for r in rows):.1f}x; excess over "
+            f"AB13MD max {max(r['excess' + key] for r in rows):+.2e}"
+        )
+    print(f"fallbacks {sum(r['fallback'] for r in rows)}")
 
 
 if __name__ == "__main__":

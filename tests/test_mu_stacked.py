@@ -102,7 +102,7 @@ def test_zero_matrices_and_warm_rows():
 
 
 def test_mussv_sweep_uses_the_stack_and_reports_every_point_in_order():
-    n = 14  # above NEWTON_MIN_N: the stacked Newton path
+    n = 14  # at least STACKED_MIN_N: the stacked Newton path
     stack = _sweep(n, 70)
     seen = []
     bnd, info = mussv(stack, [[-1, 0]] * n, opts=MussvOptions(lower=False), on_point=lambda

@@ -293,7 +293,10 @@ LAM_FLOOR = 1e-12
 #: lateral 21 blocks: peaks equal to 5 digits, no point worse by more than 5e-4; satellite
 #: 27: peak +1e-4, one point 33 % lower where L-BFGS-B stalled; Shuttle 48: peak 0.4 %
 #: lower); on random modal LFTs Newton was up to 1e-3 above L-BFGS-B at some points with 10
-#: blocks and 1 % with 3, where L-BFGS-B is kept
+#: blocks and 1 % with 3, where L-BFGS-B is kept.  (This is the rule of one matrix at a
+#: time; ``mussv`` sends sweeps of 1 × 1-block structures from
+#: ``ifl_nb.mu.engine.STACKED_MIN_N`` blocks to the stacked solver, whose largest bounds it
+#: polishes by the method of centers.)
 NEWTON_MIN_N = 11
 
 #: a cold Newton start that took more Newton steps than this gets a second pass of the
