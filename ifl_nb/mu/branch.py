@@ -244,63 +244,36 @@ def prove_upper(
         stack = [(b.centre, b.radius, (b.d, b.g), b.params) for b in boxes[::-1]]
     else:
         stack = [(np.zeros(nreal), rad0, None, p0)]
-    nodes = solves = fails = 0
-    leaves: list[Leaf] = []
     if not 0.0 < leaf_level <= 1.0 - LEAF_MARGIN:
         raise ValueError(f"prove_upper: leaf_level must be in (0, 1 - {LEAF_MARGIN}]")
-    thr = leaf_level**2
     if supports(sc):
-        return _prove_stacked(
-            st, sc, m, beta, stack, max_nodes, accuracy, keep_leaves, search_every,
-            leaf_level, early_stop,
-        )  # fmt: skip
-    while stack:
-        centre, radius, dg, p = stack.pop()
-        nodes += 1
-        if nodes > max_nodes:
-            return BranchResult(False, beta, "budget", nodes - 1, solves, leaves)
-        try:
-            a, n_mat, rdiag = box_matrices(st, m, beta, centre, radius)
-        except np.linalg.LinAlgError:
-            return BranchResult(
-                False, beta, "singular", nodes, solves, leaves, _delta_of(st, centre, None)
-            )
-        mp = n_mat * rdiag[None, :]
-        well = None
-        if dg is not None:
-            # the parent's scalings often certify a child outright
-            _, ok = check_lmi(mp, dg[0], dg[1], thr)
-            if ok:
-                well = np.linalg.cond(a) <= COND_MAX
-                if well:
-                    if keep_leaves:
-                        leaves.append(Leaf(centre, radius, dg[0], dg[1], p))
-                    continue
-        res = upper_bound(
-            sc,
-            mp,
-            p,
-            accuracy=accuracy,
-            newton=True,
-            target=leaf_level - LEAF_MARGIN if early_stop else None,
-        )
-        solves += 1
-        if res.bound <= leaf_level and not res.fallback:
-            if well is None:
-                well = np.linalg.cond(a) <= COND_MAX
-            if well:
-                if keep_leaves:
-                    leaves.append(Leaf(centre, radius, res.d, res.g, res.params))
-                continue
-        fails += 1
-        if search_every and (fails - 1) % search_every == 0:
-            delta = _search_box(st, m, mp, beta, centre, radius, res)
-            if delta is not None:
-                return BranchResult(False, beta, "destabilising", nodes, solves, leaves, delta)
-        if nreal == 0:
-            return BranchResult(False, beta, "budget", nodes, solves, leaves)
-        stack.extend(_children(st, n_mat, rdiag, res, centre, radius, nreal))
-    return BranchResult(True, beta, "proven", nodes, solves, leaves)
+        # 1 × 1 blocks: the boxes of a chunk solved at once by the stacked Newton solver
+        def solve(mps, starts, target):
+            return upper_stack(sc, mps, starts, accuracy=accuracy, target=target)
+
+        chunk = BOX_CHUNK
+    else:
+
+        def solve(mps, starts, target):
+            return [
+                upper_bound(
+                    sc,
+                    mk,
+                    None if not np.all(np.isfinite(pk)) else pk,
+                    accuracy=accuracy,
+                    newton=True,
+                    target=None if target is None else float(tk),
+                )
+                for mk, pk, tk in zip(
+                    mps, starts, target if target is not None else [None] * len(mps), strict=True
+                )
+            ]
+
+        chunk = 1
+    return _prove_chunks(
+        st, sc, m, beta, stack, max_nodes, keep_leaves, search_every, leaf_level, early_stop,
+        solve, chunk,
+    )  # fmt: skip
 
 
 def _children(st, n_mat, rdiag, res, centre, radius, nreal):
@@ -325,22 +298,22 @@ def _children(st, n_mat, rdiag, res, centre, radius, nreal):
 BOX_CHUNK = 64
 
 
-def _prove_stacked(
-    st, sc, m, beta, stack, max_nodes, accuracy, keep_leaves, search_every, leaf_level,
-    early_stop,
+def _prove_chunks(
+    st, sc, m, beta, stack, max_nodes, keep_leaves, search_every, leaf_level, early_stop,
+    solve, chunk,
 ) -> BranchResult:  # fmt: skip
-    """:func:`prove_upper` for structures of 1 × 1 blocks: the D,G solves of up to
-    ``BOX_CHUNK`` boxes at a time by :func:`ifl_nb.mu.stacked.upper_stack`.
+    """The loop of :func:`prove_upper`: up to ``chunk`` boxes from the top of ``stack`` at a
+    time, their D,G optimisations by ``solve(matrices, warm starts, targets)``.
 
-    The same tests and outcomes as the box-by-box loop; the boxes of a chunk are examined
-    before any of their children, and the budget counts boxes examined.
+    Each box is first tried with its parent's scalings; the boxes of a chunk are examined
+    before any of their children; the budget counts boxes examined.
     """
     nreal = len(real_blocks(st))
     thr = leaf_level**2
     nodes = solves = fails = 0
     leaves: list[Leaf] = []
     while stack:
-        take = min(BOX_CHUNK, len(stack), max_nodes - nodes)
+        take = min(chunk, len(stack), max_nodes - nodes)
         if take <= 0:
             return BranchResult(False, beta, "budget", nodes, solves, leaves)
         batch = stack[-take:][::-1]
@@ -370,7 +343,7 @@ def _prove_stacked(
             if x[5] is not None:
                 p0[j] = x[5]
         target = np.full(len(pending), leaf_level - LEAF_MARGIN) if early_stop else None
-        ups = upper_stack(sc, mps, p0, accuracy=accuracy, target=target)
+        ups = solve(mps, p0, target)
         solves += len(pending)
         children = []
         for (centre, radius, n_mat, rdiag, mp, _, well), res in zip(pending, ups, strict=True):
