@@ -87,7 +87,8 @@ def run(label: str, sys, omega: np.ndarray, ab_max: int) -> dict:
         order = np.r_[ipk, spaced, np.arange(omega.size)]
         order = order[np.sort(np.unique(order, return_index=True)[1])]
         pts, ref, tref, failed = [], [], [], 0
-        for i in order:
+        tries = omega.size if n <= 30 else k + 3
+        for i in order[:tries]:
             if len(pts) == k:
                 break
             b, tt = ab13md(m[i])
@@ -99,9 +100,10 @@ def run(label: str, sys, omega: np.ndarray, ab_max: int) -> dict:
                 failed += 1
         pts = np.asarray(pts, int)
     ref = np.asarray(ref)
-    t_ab = float(np.mean(tref))
-    excess = float(np.max((bnd[pts, 0] - ref) / ref))
-    excess3 = float(np.max((bnd3[pts, 0] - ref) / ref))
+    # no successful AB13MD call (every call at 100 blocks failed in one run): no ratio
+    t_ab = float(np.mean(tref)) if tref else np.nan
+    excess = float(np.max((bnd[pts, 0] - ref) / ref)) if tref else np.nan
+    excess3 = float(np.max((bnd3[pts, 0] - ref) / ref)) if tref else np.nan
     row = dict(
         label=label,
         n=n,
@@ -150,11 +152,14 @@ def main(argv=None) -> None:
         for label, t11, om in example_problems():
             rows.append(run(label, t11, om, args.ab_max))
     for key, acc in (("", "1e-7"), ("_grid", "1e-3")):
-        worst = min(rows, key=lambda r, k=key: r["ratio" + k])
+        ok = [r for r in rows if np.isfinite(r["ratio" + key])]
+        if not ok:
+            continue
+        worst = min(ok, key=lambda r, k=key: r["ratio" + k])
         print(
             f"summary (accuracy {acc}): ratio AB13MD/ours min {worst['ratio' + key]:.1f}x "
-            f"({worst['label']}), max {max(r['ratio' + key] for r in rows):.1f}x; excess over "
-            f"AB13MD max {max(r['excess' + key] for r in rows):+.2e}"
+            f"({worst['label']}), max {max(r['ratio' + key] for r in ok):.1f}x; excess over "
+            f"AB13MD max {max(r['excess' + key] for r in ok):+.2e}"
         )
     print(f"fallbacks {sum(r['fallback'] for r in rows)}")
 
