@@ -13,7 +13,7 @@ small structures of the reference examples this removes the per-matrix interpret
 overhead that dominated :func:`ifl_nb.mu.upper.upper_bound` (hundreds of small numpy calls
 per matrix).
 
-Every bound is then certified matrix by matrix by :func:`ifl_nb.mu.upper._certify` (the
+Every bound is then certified matrix by matrix by :func:`ifl_nb.mu.upper.certify_params` (the
 LMI in original units), exactly as a bound from :func:`~ifl_nb.mu.upper.upper_bound`.
 
 Only structures whose blocks are all 1 × 1 (scalar real, scalar complex, 1 × 1 full) are
@@ -32,7 +32,7 @@ from .upper import (
     RESTART_STEPS,
     Scalings,
     UpperResult,
-    _certify,
+    certify_params,
 )
 
 #: weights of the softmax below this are dropped from the Hessian (as in :mod:`.newton`)
@@ -382,7 +382,7 @@ def upper_stack(
     if chain and stop is None and idx.size > 1:
         p, nit = _chain(sd, p, mn, nit, taus)
     for j, k in enumerate(idx):
-        out[k] = _certify(sc, mstack[k], mn[j], sc_all[j], p[j], int(nit[j]))
+        out[k] = certify_params(sc, mstack[k], mn[j], sc_all[j], p[j], int(nit[j]))
     return out
 
 

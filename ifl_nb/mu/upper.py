@@ -483,7 +483,7 @@ def _upper_centers(sc, m, mn, scale, p, accuracy, warm=False) -> UpperResult:
         )
     pn = to_params(sc, r.d, r.g)
     # the certificate from (D, G) directly: the optimum can need cond(D) ~ 1e13 (satellite
-    # T11(0)), where the (T, Ĝ) route of _certify loses the digits (0.412 instead of 0.2530)
+    # T11(0)), where the (T, Ĝ) route of certify_params loses the digits (0.412 instead of 0.2530)
     d, g = r.d, r.g * scale
     beta2 = max(r.value, 0.0) * scale**2
     for widen in (1e-9, 1e-8, 1e-7, 1e-6, 1e-5, 1e-4, 1e-3):
@@ -493,7 +493,7 @@ def _upper_centers(sc, m, mn, scale, p, accuracy, warm=False) -> UpperResult:
         # relative to β²) to be ≤ CERT_TOL, widening the bound a little if needed
         if ok and _plain_residual(m, d, g, b2) <= CERT_TOL:
             return UpperResult(float(np.sqrt(b2)), d, g, pn, r.iterations, res, False)
-    return _certify(sc, m, mn, scale, pn, r.iterations)
+    return certify_params(sc, m, mn, scale, pn, r.iterations)
 
 
 def _plain_residual(m, d, g, beta2) -> float:
@@ -543,11 +543,14 @@ def _upper_from(sc, m, mn, scale, p, warm, maxiter, taus, use_newton, stop=None)
             p, k = _stage(sc, p, mn, tr * max(abs(lam0), LAM_FLOOR), True, maxiter)
             nit += k
             lam0 = sc.objective(p, mn, 0.0, True)[2]
-    return _certify(sc, m, mn, scale, p, nit)
+    return certify_params(sc, m, mn, scale, p, nit)
 
 
-def _certify(sc, m, mn, scale, p, nit) -> UpperResult:
-    """Exact bound at the parameters ``p`` and its LMI certificate in original units."""
+def certify_params(
+    sc: Scalings, m: np.ndarray, mn: np.ndarray, scale: float, p: np.ndarray, nit: int
+) -> UpperResult:
+    """Exact bound at the normalised parameters ``p`` (``mn = m / scale``) and its LMI
+    certificate in original units; σ̄(T M T⁻¹) with ``fallback`` when the LMI fails."""
     n = sc.n
     f, _, _, _ = sc.fmatrix(p, mn, True)
     lam = np.linalg.eigvalsh(f)
