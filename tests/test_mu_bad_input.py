@@ -48,6 +48,8 @@ def test_huge_block_is_refused_before_allocating():
         ({"maxiter": 0}, "maxiter"),
         ({"restarts": -2}, "restarts"),
         ({"workers": 1.5}, "workers"),
+        ({"polish": -1}, "polish"),
+        ({"polish": True}, "polish"),
         ({"upper": False, "lower": False}, "nothing to compute"),
     ],
 )
