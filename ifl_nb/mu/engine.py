@@ -384,9 +384,11 @@ def polish(sc: Scalings, mp: np.ndarray, ups: list, limit: int, accuracy: float)
     centers' bound at some frequencies, from some starts only); the method of centers works
     on (D, G), where the bound is quasiconvex, and ends within 3e-6 of the same value from
     the Perron start and from Newton's end point (measured on the satellite's 20 grid
-    points).  It costs 0.2-1.7 s per point at 27 blocks, so only the chunk's maximum is
-    re-solved, and again the new maximum while the re-solve lowered the bound by more than
-    ``POLISH_TOL``, at most ``limit`` times.  The lower certified bound of the two is kept.
+    points at its accuracy 1e-4, which :func:`~ifl_nb.mu.upper.centers_upper` enforces; at
+    1e-3 its stopping rule can fire on a plateau).  It costs 0.2-1.7 s per point at 27
+    blocks, so only the chunk's maximum is re-solved, and again the new maximum while the
+    re-solve lowered the bound by more than ``POLISH_TOL``, at most ``limit`` times.  The
+    lower certified bound of the two is kept.
 
     Returns
     -------
