@@ -306,3 +306,22 @@ def test_the_report_wording_when_inconclusive_unstable_or_without_delta(lb):
     assert "NOMINALLY UNSTABLE" in text and "0.25" in text and "tolerates none" in text
     with pytest.raises(ValueError, match="not analysed"):
         bad.sensitivity()
+
+
+def test_mu_problems_are_the_problems_analyse_solves(inp, lb):
+    """robustness.mu_problems (the T11s without solving, used by bench_sizes) gives each
+    part's T11, pairs and starting grid exactly as analyse builds them."""
+    from ifl_nb.robustness import mu_problems
+
+    probs = mu_problems(inp, LB)
+    assert set(probs) == set(lb.parts)
+    for name, (t11, pairs, om) in probs.items():
+        part = lb.parts[name]
+        assert pairs == list(part.pairs)
+        np.testing.assert_array_equal(om, part.omega)
+        for a, b in zip(
+            (t11.A, t11.B, t11.C, t11.D),
+            (part.T11.A, part.T11.B, part.T11.C, part.T11.D),
+            strict=True,
+        ):
+            np.testing.assert_array_equal(a, b)
