@@ -410,6 +410,16 @@ def _chain(sd: StackedDG, p, mn, nit, taus):
     return p, nit
 
 
+def _level(sd: StackedDG, p, mn, rows, tr, use_g, stop, nit) -> None:
+    """One smoothing level (relative τ ``tr``) for the matrices ``rows``, in place."""
+    lam0 = sd.lmax(p[rows], mn[rows])
+    tau = tr * np.maximum(np.abs(lam0), LAM_FLOOR)
+    sub = None if stop is None else stop[rows]
+    pr, k = sd.minimize(p[rows], mn[rows], tau, use_g=use_g, stop=sub)
+    p[rows] = pr
+    nit[rows] += k
+
+
 def _ladder(sd: StackedDG, p, mn, taus, warm, stop):
     """The smoothing levels of ``upper_bound``'s Newton path, for every matrix at once."""
     nit = np.zeros(p.shape[0], int)
@@ -417,12 +427,7 @@ def _ladder(sd: StackedDG, p, mn, taus, warm, stop):
     cold = np.nonzero(~warm)[0] if has_g else np.arange(p.shape[0])
     if cold.size:
         for tr in taus[:1] if has_g else taus:
-            lam0 = sd.lmax(p[cold], mn[cold])
-            tau = tr * np.maximum(np.abs(lam0), LAM_FLOOR)
-            sub = None if stop is None else stop[cold]
-            pc, k = sd.minimize(p[cold], mn[cold], tau, use_g=False, stop=sub)
-            p[cold] = pc
-            nit[cold] += k
+            _level(sd, p, mn, cold, tr, False, stop, nit)
     if has_g:
         for tr in taus:
             live = np.arange(p.shape[0])
@@ -430,10 +435,5 @@ def _ladder(sd: StackedDG, p, mn, taus, warm, stop):
                 live = live[sd.lmax(p, mn) > stop]
                 if live.size == 0:
                     break
-            lam0 = sd.lmax(p[live], mn[live])
-            tau = tr * np.maximum(np.abs(lam0), LAM_FLOOR)
-            sub = None if stop is None else stop[live]
-            pl, k = sd.minimize(p[live], mn[live], tau, use_g=True, stop=sub)
-            p[live] = pl
-            nit[live] += k
+            _level(sd, p, mn, live, tr, True, stop, nit)
     return p, nit
