@@ -126,10 +126,18 @@ def _separators(line: str) -> list[str]:
     return re.split(r"[^\s,:]+", line)
 
 
-def _wait_text(page, selector: str, text: str, timeout: float = 60_000) -> None:
-    page.wait_for_function(
-        f"document.querySelector({selector!r}).innerText.includes({text!r})", timeout=timeout
-    )
+def _wait_text(page, selector: str, text: str, timeout: float = 60_000) -> str:
+    """Wait until the element's text includes ``text``; return that text, read in the same
+    evaluation (``textContent``: JupyterLab may skip painting an off-screen cell, and a
+    second read by ``innerText`` then returned '' although the text was there)."""
+    return page.wait_for_function(
+        f"""() => {{
+          const el = document.querySelector({selector!r});
+          const t = el ? el.textContent : '';
+          return t.includes({text!r}) ? t : null;
+        }}""",
+        timeout=timeout,
+    ).json_value()
 
 
 def test_type_save_and_run_in_chromium(tmp_path):
@@ -416,9 +424,8 @@ def test_a_cell_executes_during_a_run_in_jupyterlab(tmp_path):
             assert seen["running"] and seen["verdict"] == "", seen
             page.wait_for_selector(f"{dlg} img.ifl-plot-mu", state="visible", timeout=300_000)
             t_mu = time.perf_counter() - t_run
-            _wait_text(page, f"{dlg} .ifl-verdict", "real mu in [", timeout=600_000)
+            verdict = _wait_text(page, f"{dlg} .ifl-verdict", "real mu in [", timeout=600_000)
             t_verdict = time.perf_counter() - t_run
-            verdict = page.inner_text(f"{dlg} .ifl-verdict")
             assert "stability margin in [" in verdict, verdict
             assert "marker" in cell_output(page, 1)
             run_cell(page, 2)  # the helper process that draws the live chart started

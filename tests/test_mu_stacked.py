@@ -182,3 +182,31 @@ def test_mussv_polishes_the_sweep_maximum(satellite_t11):
     sc = Scalings(parse_blk(blk))
     fresh = centers_upper(sc, m[k], np.full(sc.np, np.nan), 1e-3).bound
     assert bnd[k, 0] == pytest.approx(fresh, rel=5e-3)
+
+
+def test_a_far_warm_start_is_brought_back_into_the_bounds():
+    """A warm start whose T has a huge range (as from a point where a one-way coupled
+    block's optimal D lies at 0 or infinity) is rescaled and clipped before the method of
+    centers: no ill-conditioned solve, and the same certified bound as from the Perron
+    start (within 0.5 %)."""
+    import warnings
+
+    from scipy.linalg import LinAlgWarning
+
+    from ifl_nb.mu.upper import centers_upper
+
+    m = _random(1, 5, 11)[0]
+    m[:4, 4] = 0.0  # block 5 drives the others but none drives it: its D is free to 0
+    st = parse_blk([[-1, 0]] * 5)
+    sc = Scalings(st)
+    p0 = upper_bound(sc, m).params.copy()
+    p0[4] = 60.0  # e^60: T0 would be singular to working precision
+    ref = centers_upper(sc, m, np.full(sc.np, np.nan), 1e-3)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", LinAlgWarning)
+        far = centers_upper(sc, m, p0, 1e-3)
+    assert check_lmi(m, far.d, far.g, far.bound**2)[1]
+    assert far.bound == pytest.approx(ref.bound, rel=5e-3)
+    q = sc.bounded(p0)
+    assert np.all(np.abs(q[: sc.nsd]) <= 15.0)  # the ratios of the unclipped kept:
+    np.testing.assert_allclose(np.diff(q[:4]), np.diff(p0[:4]), atol=1e-12)

@@ -239,6 +239,15 @@ def _pencil_max(a: np.ndarray, d: np.ndarray) -> float:
     return float(sla.eigh(a, d, eigvals_only=True)[-1])
 
 
+def start_value(m: np.ndarray, t0: np.ndarray, g0: np.ndarray | None) -> float:
+    """The D,G value ``λmax`` of :func:`centers_dg`'s start (β² in the units of ``m``):
+    ``D = T0ᴴ T0``, ``G = T0ᴴ Ĝ0 T0`` (Ĝ0 zero if None), to choose between starts."""
+    t0 = np.asarray(t0, complex)
+    mt = sla.solve(t0.T, (t0 @ m).T).T
+    g = np.zeros_like(mt) if g0 is None else np.asarray(g0, complex)
+    return float(np.linalg.eigvalsh(_amat(mt, np.eye(len(mt)), g))[-1])
+
+
 def _amat(m: np.ndarray, d: np.ndarray, g: np.ndarray) -> np.ndarray:
     gm = 1j * (g @ m)
     a = m.conj().T @ d @ m + gm + gm.conj().T

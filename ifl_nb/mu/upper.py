@@ -114,6 +114,27 @@ class Scalings:
         hi[self.nx : self.nx + ng1] = np.arcsinh(G_BOUND)
         self.bounds_g = list(zip(lo, hi, strict=True))
         self.bounds_d = self.bounds_g[: self.nx]
+        self._lo, self._hi = lo, hi
+        logs = np.zeros(off, bool)  # the log-diagonal entries of T
+        logs[:nsd] = True
+        for b, o in self.rep:
+            logs[o : o + b.size] = True
+        offd = np.zeros(off, bool)
+        for b, o in self.rep:
+            offd[o + b.size : o + b.size**2] = True
+        self._logs, self._offd = logs, offd
+
+    def bounded(self, p: np.ndarray) -> np.ndarray:
+        """``p`` with T rescaled so that its log-diagonal entries average zero (the bound is
+        unchanged: D and G scale together and Ĝ is unchanged), then clipped to the
+        parameter bounds: a warm start from a point whose optimum lies at infinity (a
+        decoupled block) must not carry an ever wider D range on to the next solve."""
+        q = np.array(p, float)
+        if self._logs.any():
+            c = -float(np.mean(q[self._logs]))
+            q[self._logs] += c
+            q[self._offd] *= np.exp(c)
+        return np.clip(q, self._lo, self._hi)
 
     # -- unpacking ---------------------------------------------------------------------
     def tvec(self, p: np.ndarray) -> np.ndarray:
@@ -457,9 +478,18 @@ def centers_upper(sc: Scalings, m: np.ndarray, p0: np.ndarray, accuracy: float) 
         return upper_bound(sc, m)
     scale = scale * float(np.linalg.norm(sc.mhat(sc.perron(m / scale), m / scale), 2))
     mn = m / scale
-    p = np.asarray(p0, float)
-    if not np.all(np.isfinite(p)):
-        p = sc.perron(mn)
+    from .centers import start_value
+
+    p = sc.perron(mn)
+    p0 = np.asarray(p0, float)
+    if np.all(np.isfinite(p0)):
+        # the warm start, rescaled and clipped, unless the Perron start is better: from a
+        # start far from the optimum (T ranging over e^±27) the centres need more levels
+        # than they are given
+        q = sc.bounded(p0)
+        g = (lambda x: sc.ghat(x)) if sc.has_g else (lambda x: None)
+        if start_value(mn, sc.tmat(q), g(q)) <= start_value(mn, sc.tmat(p), g(p)):
+            p = q
     # the stopping rule of the centres (ν·gap ≤ accuracy·value) can fire on a plateau of
     # an ill-conditioned problem: from Newton's end point on the satellite's T11(4.08 rad/s)
     # it stopped at 0.1678 with accuracy 1e-3 and reached 0.12268 (the Perron start's
