@@ -181,3 +181,48 @@ def test_a_wrong_claim_is_caught_by_the_check():
     _, dl, dr, g = res.interval_scalings[k]
     beta = 0.9 * dense_peak(sys, False)
     assert np.any(phi_max(sys, w, dl, dr, g, beta) >= 0)
+
+
+def mixed_mu(sys, omega, kinds: str) -> np.ndarray:
+    """Exact μ of the rank-one T11 for any mix of real ('r') and complex ('c') scalars:
+    ``min_x Σ_real |Re aᵢ + x Im aᵢ| + Σ_complex |aᵢ| √(1 + x²)`` (convex in x, minimised
+    by a vectorised golden section between the smallest and largest of the real terms'
+    breakpoints and 0, where the minimiser lies)."""
+    m = freqresp((sys.A, sys.B, sys.C, sys.D), omega, method="direct")
+    a = np.einsum("kii->ki", m)
+    r = np.array([k == "r" for k in kinds])
+    re, im = a.real, a.imag
+
+    def f(x):
+        real = np.abs(re + x[:, None] * im)[:, r].sum(axis=1)
+        return real + (np.abs(a)[:, ~r].sum(axis=1) * np.sqrt(1 + x * x))
+
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bp = np.where(np.abs(im) > 0, -re / im, 0.0)[:, r]
+    lo = np.minimum(bp.min(axis=1, initial=0.0), 0.0)
+    hi = np.maximum(bp.max(axis=1, initial=0.0), 0.0)
+    g = (np.sqrt(5) - 1) / 2
+    for _ in range(120):
+        x1, x2 = hi - g * (hi - lo), lo + g * (hi - lo)
+        left = f(x1) <= f(x2)
+        hi, lo = np.where(left, x2, hi), np.where(left, lo, x1)
+    return f(0.5 * (lo + hi))
+
+
+@pytest.mark.parametrize("kinds", ["rrr", "ccc", "rcr"])
+def test_rank_one_whole_axis_lower_bound_is_exact(sharp, kinds):
+    """Rank one, real, complex and mixed: the certified analysis's lower bound is the true
+    peak of μ over frequency (to 1e-5), found between grid points at a mode with ζ = 1e-4,
+    its Δ puts a closed-loop pole on the axis there, and the upper bound is within cert_tol."""
+    blk = [[-1, 0] if k == "r" else [1, 0] for k in kinds]
+    res = robust_stability(sharp, blk, GRID, certify=True)
+    w = np.concatenate([np.logspace(-3, 3, 4000), 3.3 * (1 + np.linspace(-3e-3, 3e-3, 6001))])
+    dense = mixed_mu(sharp, w, kinds)
+    k = int(np.argmax(dense))
+    fine = 3.3 * (1 + np.linspace(-1e-6, 1e-6, 401)) * (w[k] / 3.3)
+    peak = float(max(dense.max(), mixed_mu(sharp, fine, kinds).max()))
+    assert res.axis_certified
+    assert res.mu_lower == pytest.approx(peak, rel=1e-5)
+    assert peak * (1 - 1e-9) <= res.mu_upper <= peak * 1.011
+    assert abs(res.closed_loop_pole.real) < 1e-6 * res.critical_frequency
+    assert res.closed_loop_pole.imag == pytest.approx(res.critical_frequency, rel=1e-6)

@@ -643,6 +643,8 @@ def robust_stability(
         cov = _certify_axis(
             st, abcd, om, bnd, info, zero, ev, best, extra, cert_tol, cert_max_points, box
         )
+        if refine and not st.all_real and best.lo_v > 0:
+            _refine_lower(ev, om, best, extra)
         if cov.certified and box is not None:  # the covering's bound, below the D,G values
             best.up_v = cov.beta
         elif cov.certified:  # the bound is the covering's; its frequency stays the pointwise peak's
@@ -926,6 +928,30 @@ def _refine_peaks(ev, om, bnd, info, st, best: _Best, extra: _Extra, npeaks, coa
     for w, (bb, inf) in full.items():
         extra.add(w, bb[0])
         best.offer_upper(w, float(bb[0, 0]))
+        best.offer_lower(w, float(bb[0, 1]), inf.delta[0])
+
+
+def _refine_lower(ev, om, best: _Best, extra: _Extra, maxiter: int = 20) -> None:
+    """Local search in ω of the best lower bound after the covering (complex and mixed
+    structures; the covering solves frequencies to certify the upper bound, not to find the
+    lower bound's peak): between its neighbours among all frequencies solved so far.  On a
+    lightly damped mode the lower bound at the nearest solved frequency can be 1 % below
+    its peak (a rank-one T11 with ζ = 1e-4, where μ is exact at every frequency)."""
+    ws = np.unique(np.r_[om, [w for w in extra.w if w > 0]])
+    ws = ws[ws > 0]
+    if ws.size < 2 or best.lo_w <= 0:
+        return
+    i = int(np.argmin(np.abs(np.log(ws) - np.log(best.lo_w))))
+    seen: dict[float, tuple] = {}
+
+    def lower_at(w):
+        if w not in seen:
+            seen[w] = ev(w, "grid")
+        return seen[w][0][0, 1]
+
+    _refine_peak(lower_at, ws, i, maxiter=maxiter)
+    for w, (bb, inf) in seen.items():
+        extra.add(w, bb[0])
         best.offer_lower(w, float(bb[0, 1]), inf.delta[0])
 
 
