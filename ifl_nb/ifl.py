@@ -637,13 +637,9 @@ def extract_with(
 
 
 def _one_blas_thread() -> Any:
-    try:
-        from threadpoolctl import threadpool_limits
-    except ImportError:  # pragma: no cover - optional speed-up
-        import contextlib
+    from .threads import blas_one_thread
 
-        return contextlib.nullcontext()
-    return threadpool_limits(limits=1, user_api="blas")
+    return blas_one_thread()
 
 
 def extract(

@@ -754,9 +754,9 @@ def _one_blas_thread():
     has OpenBLAS's default (a thread per core), and on a busy 2-core machine its threads
     made a Run many times slower (measured: the satellite's verdict line 51 s instead of
     0.5 s, the Shuttle's Run 60 s instead of 14 s in JupyterLab)."""
-    from threadpoolctl import threadpool_limits
+    from ifl_nb.threads import blas_one_thread
 
-    return threadpool_limits(limits=1, user_api="blas")
+    return blas_one_thread()
 
 
 def _import_analysis() -> None:

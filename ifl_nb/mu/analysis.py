@@ -14,11 +14,11 @@ from dataclasses import dataclass, field, replace
 import control
 import numpy as np
 from scipy.optimize import minimize_scalar
-from threadpoolctl import threadpool_limits
 
 from ifl_nb.frequency import freqresp
 from ifl_nb.threads import one_blas_thread
 
+from ..threads import blas_one_thread
 from .engine import MussvInfo, MussvOptions, mussv
 from .lower import eig_triples, track_eigenvalue, zero_frequency_lower
 from .structure import REAL, block_norms, delta_blocks, parse_blk
@@ -717,10 +717,10 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
     from .certificate import box_proof, cover_axis, make_scaling, response, with_modal_form
     from .lower import certify as certify_delta
 
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         abcd = with_modal_form(abcd)
     pts = []
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         for k, w in enumerate(om):
             if np.isfinite(bnd[k, 0]) and not info.fallback[k]:
                 pts.append(make_scaling(abcd, float(w), info.dl[k], info.dr[k], info.g[k]))
@@ -751,7 +751,7 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
             start = (
                 min(near, key=lambda p: abs(np.log(max(p.omega, 1e-300)) - lw)) if near else None
             )
-            with threadpool_limits(limits=1, user_api="blas"):
+            with blas_one_thread():
                 proof, res = box_proof(abcd, st, w, claim, tol, max_nodes=box, start=start)
             boxes["nodes"] += res.nodes
             if proof is not None:
@@ -865,7 +865,7 @@ class _Evaluator:
         for wv, st_w in self.solved.items():
             if abs(np.log(wv / w)) < dist:
                 start, dist = st_w, abs(np.log(wv / w))
-        with threadpool_limits(limits=1, user_api="blas"):
+        with blas_one_thread():
             m = freqresp(self.abcd, [w], method="direct")
             res = mussv_stack(self.st, m, self.modes[mode], start)
         if res["warm"]:
@@ -1023,7 +1023,7 @@ def _vertex_rays(sys, st, bnd, best: _Best, nscan: int = 48) -> None:
         poles = closed_loop_poles(sys, np.diag(t * v))
         return float(np.max(poles.real)) if poles.size else -np.inf
 
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         for signs in itertools.product((1.0, -1.0), repeat=n):
             v = np.array(signs)
             ts = np.geomspace(t_lo, t_hi, nscan)
@@ -1067,7 +1067,7 @@ def _zero_frequency(st, m0, om, opts, warm0, best: _Best, extra: _Extra):
     if om[0] > 0:
         from .engine import mussv_stack
 
-        with threadpool_limits(limits=1, user_api="blas"):
+        with blas_one_thread():
             res0 = mussv_stack(st, m0[None].astype(complex), opts, warm0)
         b0 = res0["bounds"][0]
         dp, gp = res0["d"][0], res0["g"][0]
@@ -1147,7 +1147,7 @@ def _branch_peak(st, abcd, m0, om_all, b_all, lo_v, gap, max_nodes, steps: int =
     nodes = 0
     better = None
     a, b, c, d = abcd
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         for i in np.argsort(-b_all[:, 0]):
             if rung == steps or b_all[i, 0] <= ladder[rung]:
                 break
@@ -1207,7 +1207,7 @@ def _continue_from_zero(st, abcd, m0, om, bnd, info, opts) -> np.ndarray:
     from .engine import mussv_stack
 
     a, b, c, d = abcd
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         r0 = mussv_stack(st, m0[None].astype(complex), opts)
         res = mussv_stack(
             st, freqresp((a, b, c, d), om, method="direct"), opts, (r0["warm"][0][0], None)
@@ -1228,7 +1228,7 @@ def _continue_from_zero(st, abcd, m0, om, bnd, info, opts) -> np.ndarray:
 
 def info_stack(sys, om):
     """Frequency response stack of a state-space model on a grid (rad/s)."""
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         return freqresp((sys.A, sys.B, sys.C, sys.D), om, method="direct")
 
 
@@ -1383,7 +1383,7 @@ def robust_performance(
 
         def upper_at(w):
             if w not in cache:
-                with threadpool_limits(limits=1, user_api="blas"):
+                with blas_one_thread():
                     m = freqresp((a, b, c, d), [w], method="direct")
                 cache[w] = mussv(m, blk_rp, opts=opts)[0]
             return cache[w][0, 0]

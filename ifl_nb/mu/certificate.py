@@ -37,9 +37,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import scipy.linalg as sla
-from threadpoolctl import threadpool_limits
 
 from ifl_nb.frequency import freqresp, modal_form
+
+from ..threads import blas_one_thread
 
 #: relative tolerance on the real part of a Hamiltonian eigenvalue to call it imaginary
 #: (a candidate crossing; each is checked by evaluating Φ, so generous is safe)
@@ -455,7 +456,7 @@ def cover_axis(
     pts = sorted((p for p in points if p is not None), key=lambda p: p.omega)
     if not pts:
         raise ValueError("cover_axis: no solved scaling to start from")
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         # small dense problems: threaded BLAS only adds overhead and contention
         return _cover(abcd, pts, solve, tol, max_points, target)
 

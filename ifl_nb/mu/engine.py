@@ -11,10 +11,10 @@ import os
 from dataclasses import dataclass, field
 
 import numpy as np
-from threadpoolctl import threadpool_limits
 
 from ifl_nb.frequency import freqresp
 
+from ..threads import blas_one_thread
 from .lower import DET_TOL, LowerResult, certify, lower_bound, zero_frequency_lower
 from .stacked import supports, upper_stack
 from .structure import REAL, BlockStructure, delta_blocks, parse_blk
@@ -256,7 +256,7 @@ def mussv(
         def point(k: int, up: float, lo: float) -> None:
             on_point(float(om[k]) if om is not None else k, up * scale, lo * scale)
 
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         # the matrices are small: threaded BLAS only adds overhead and contention
         res = _solve_stack(st, stack, opts, point)
     if scale != 1.0:
@@ -337,7 +337,7 @@ def _solve_stack(st: BlockStructure, stack: np.ndarray, opts: MussvOptions, on_p
 
 
 def _mussv_stack_limited(st, stack, opts):
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         return mussv_stack(st, stack, opts)
 
 

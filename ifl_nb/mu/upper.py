@@ -32,8 +32,8 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg as sla
 from scipy.optimize import minimize
-from threadpoolctl import threadpool_limits
 
+from ..threads import blas_one_thread
 from .structure import REAL, BlockStructure
 
 #: bound on |log t| for the scalar D entries (D ratios up to e^60)
@@ -501,7 +501,7 @@ def _upper_centers(sc, m, mn, scale, p, accuracy, warm=False) -> UpperResult:
     """:func:`upper_bound` for structures with full D or G blocks (method of centers)."""
     from .centers import centers_dg, to_params
 
-    with threadpool_limits(limits=1, user_api="blas"):
+    with blas_one_thread():
         r = centers_dg(
             sc.struct,
             mn,
