@@ -633,6 +633,8 @@ def robust_stability(
     zero = None
     if m0 is not None:
         zero = _zero_frequency(st, m0, om, opts, warm0, best, extra)
+    if refine and st.all_real and st.square and all(bk.size == 1 for bk in st.blocks):
+        _slp_polish(sys, best)
     cov = None
     if cert:
         nreal = sum(bk.kind == REAL for bk in st.blocks)
@@ -953,6 +955,27 @@ def _refine_lower(ev, om, best: _Best, extra: _Extra, maxiter: int = 20) -> None
     for w, (bb, inf) in seen.items():
         extra.add(w, bb[0])
         best.offer_lower(w, float(bb[0, 1]), inf.delta[0])
+
+
+def _slp_polish(sys, best: _Best) -> None:
+    """Real scalar parameters: move the best destabilising Δ off the box's vertices and ω
+    with it (:func:`ifl_nb.mu.slp.slp_crossing`, sequential linear programs on the
+    eigenvalue sensitivities); offered as a better lower bound when its verified crossing
+    is at a smaller ‖Δ‖."""
+    from .slp import exact_crossing, slp_crossing
+
+    if best.lo_delta is None or best.lo_v <= 0 or best.lo_w <= 0:
+        return
+    q = np.real(np.diag(np.asarray(best.lo_delta))) * best.lo_v
+    if not np.all(np.isfinite(q)) or np.abs(q).max() <= 0:
+        return
+    res = Resolvent.of(sys)
+    with blas_one_thread():
+        start = exact_crossing(res, q / np.abs(q).max(), best.lo_w, best.lo_v)
+        if start is None:
+            return
+        out = slp_crossing(res, start)
+    best.offer_lower(out.omega, out.lam, np.diag(out.q / out.lam), strict=True)
 
 
 def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> None:

@@ -151,8 +151,10 @@ def eig_triples(a):
     w, vr = np.linalg.eig(a)
     try:
         vl = np.linalg.inv(vr).conj().T
-    except np.linalg.LinAlgError:
-        w, vl, vr = eig_triples(a)
+    except np.linalg.LinAlgError:  # defective: LAPACK's left vectors, scaled to yᴴx = 1
+        w, vl, vr = sla.eig(a, left=True, right=True)
+        s = np.einsum("ij,ij->j", vl.conj(), vr)
+        vl = vl / np.where(s == 0, 1.0, s).conj()[None, :]
     return w, vl, vr
 
 
