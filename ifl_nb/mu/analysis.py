@@ -634,7 +634,7 @@ def robust_stability(
     if m0 is not None:
         zero = _zero_frequency(st, m0, om, opts, warm0, best, extra)
     if refine and st.all_real and st.square and all(bk.size == 1 for bk in st.blocks):
-        _slp_polish(sys, best)
+        _slp_polish(sys, st, om, bnd, info, best)
     cov = None
     if cert:
         nreal = sum(bk.kind == REAL for bk in st.blocks)
@@ -957,25 +957,46 @@ def _refine_lower(ev, om, best: _Best, extra: _Extra, maxiter: int = 20) -> None
         best.offer_lower(w, float(bb[0, 1]), inf.delta[0])
 
 
-def _slp_polish(sys, best: _Best) -> None:
-    """Real scalar parameters: move the best destabilising Δ off the box's vertices and ω
-    with it (:func:`ifl_nb.mu.slp.slp_crossing`, sequential linear programs on the
-    eigenvalue sensitivities); offered as a better lower bound when its verified crossing
-    is at a smaller ‖Δ‖."""
+#: starts of the sequential-LP search of :func:`_slp_polish`: the best Δ so far and the
+#: grid's largest local maxima of the lower bound.  Measured on random_modal_lft(61, 50, 1)
+#: (100-point grid): the best start gave 0.4864, the fifth grid maximum (0.1375 at
+#: 0.091 rad/s) 0.5389; eight starts took 2.8 s
+SLP_STARTS = 8
+
+
+def _slp_polish(sys, st, om, bnd, info, best: _Best) -> None:
+    """Real scalar parameters: move destabilising Δs off the box's vertices and ω with
+    them (:func:`ifl_nb.mu.slp.slp_crossing`, sequential linear programs on the eigenvalue
+    sensitivities), from the best Δ so far and from the vertex crossings
+    (:func:`real_crossing`) of the grid's largest lower-bound maxima; each verified
+    crossing at a smaller ‖Δ‖ is offered as a better lower bound."""
     from .slp import exact_crossing, slp_crossing
 
-    if best.lo_delta is None or best.lo_v <= 0 or best.lo_w <= 0:
-        return
-    q = np.real(np.diag(np.asarray(best.lo_delta))) * best.lo_v
-    if not np.all(np.isfinite(q)) or np.abs(q).max() <= 0:
-        return
     res = Resolvent.of(sys)
+    starts = []
+    if best.lo_delta is not None and best.lo_v > 0 and best.lo_w > 0:
+        starts.append((np.real(np.diag(np.asarray(best.lo_delta))) * best.lo_v, best.lo_w, None))
+    for i in _local_maxima(bnd[:, 1], SLP_STARTS):
+        if bnd[i, 1] > 0 and om[i] > 0 and info.delta[i] is not None:
+            starts.append((np.real(np.diag(np.asarray(info.delta[i]))) * bnd[i, 1], om[i], i))
+    blk = [[-1, 0]] * st.n
     with blas_one_thread():
-        start = exact_crossing(res, q / np.abs(q).max(), best.lo_w, best.lo_v)
-        if start is None:
-            return
-        out = slp_crossing(res, start)
-    best.offer_lower(out.omega, out.lam, np.diag(out.q / out.lam), strict=True)
+        for q, w, i in starts[:SLP_STARTS]:
+            top = np.abs(q).max() if np.all(np.isfinite(q)) else 0.0
+            if top <= 0:
+                continue
+            q, lam = q / top, 1.0 / top
+            if i is not None:  # a grid point's Δ: its vertex crossing first
+                lam, w, qq = real_crossing(sys, blk, np.diag(q).astype(complex), w, bnd[i, 1],
+                                           resolvent=res)  # fmt: skip
+                if lam <= 0:
+                    continue
+                q = np.real(np.diag(qq))
+            start = exact_crossing(res, q, w, lam)
+            if start is None:
+                continue
+            out = slp_crossing(res, start)
+            best.offer_lower(out.omega, out.lam, np.diag(out.q / out.lam), strict=True)
 
 
 def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> None:
