@@ -141,3 +141,35 @@ def test_vertex_destabilising_delta_found_on_the_lifting_body_pitch_loop():
     assert r.margin_upper / r.margin_lower - 1 <= 0.01
     assert abs(r.closed_loop_pole.real) < 1e-6
     assert r.critical_frequency == pytest.approx(abs(r.closed_loop_pole.imag), rel=1e-9)
+
+
+def test_a_proof_out_of_boxes_is_proven_at_a_higher_rung_not_given_the_dg_bound(monkeypatch):
+    """With a small box budget some frequencies' proofs fail. Their tiles are then proven
+    at a claim between the failed one and the D,G bound (``BOX_RUNGS``) instead of getting
+    the D,G bound: a tighter certified bound, every tile still sound (each leaf's D,G
+    inequality checked from M(jω) directly inside its tile), below the referee's margin."""
+    import ifl_nb.mu.analysis as analysis
+
+    sys = random_modal_lft(3, 5, seed=1)
+    blk = [[-1, 0]] * 3
+    kw = dict(certify=True, certify_bnb=True, cert_tol=5e-3, cert_bnb_nodes=30)
+    res = robust_stability(sys, blk, **kw)
+    monkeypatch.setattr(analysis, "BOX_RUNGS", 0)
+    plain = robust_stability(sys, blk, **kw)
+    assert res.axis_certified and plain.axis_certified
+    assert res.mu_lower == pytest.approx(plain.mu_lower)
+    assert res.mu_upper < 0.8 * plain.mu_upper  # measured: 0.1076 against 0.1862
+    assert res.margin_lower <= referee_margin(sys, 3, samples=100) * (1 + 1e-9)
+    a = state_matrices(sys)
+    rng = np.random.default_rng(1)
+    for (lo, hi, beta), (w0, dl, _, g) in zip(res.intervals, res.interval_scalings, strict=True):
+        if dl is not None:
+            continue
+        top = hi if np.isfinite(hi) else 10 * max(lo, w0, 1.0)
+        ws = np.r_[w0, lo + (top - lo) * rng.random(6)]
+        m = freqresp(a, ws, method="direct")
+        for mk in m:
+            for leaf in g:
+                mc = np.linalg.solve(np.eye(3) - mk * leaf.centre[None, :], mk)
+                assert check_lmi(mc * leaf.radius[None, :], leaf.d, leaf.g, 1.0)[1], (lo, hi)
+        assert beta <= res.mu_upper * (1 + 1e-12)

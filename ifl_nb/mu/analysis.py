@@ -557,7 +557,9 @@ def robust_stability(
         new frequency whose D,G bound is above the covering's bound by branch and bound on
         the real blocks, every leaf box with its own realisation and D,G scaling, valid on
         an interval found exactly as for one scaling (:class:`ifl_nb.mu.certificate.
-        BoxProof`); the target rises only where that fails.  The D,G bound of real
+        BoxProof`); the target rises only where that fails: to the lowest of
+        ``BOX_RUNGS`` claims between the failed one and the frequency's D,G bound that is
+        proven there, or to the D,G bound.  The D,G bound of real
         parameters near lightly damped modes can lie several times above μ (a 3-parameter
         modal problem: 0.205 against 0.037 at 0.11 rad/s): this closes that gap for every
         frequency.  ``mu_upper`` is then the covering's bound, and the upper bounds in
@@ -736,7 +738,7 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
     if box is not None and best.lo_v > 0:
         target = min(target, best.lo_v * (1.0 + tol))
     deltas = {}
-    boxes = {"nodes": 0, "proofs": 0, "failed": 0}
+    boxes = {"nodes": 0, "proofs": 0, "failed": 0, "rungs": 0}
     proofs: list = []  # BoxProofs so far (the nearest in ω of the same claim starts the next)
 
     def solve(w, level):
@@ -769,6 +771,22 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
             claim = max(claim, val * (1.0 + tol))
             if claim >= sc.beta * (1.0 + tol):
                 break
+        top = sc.beta * (1.0 + tol)
+        if proof is None and res.reason == "budget" and top > claim * (1.0 + 2.0 * tol):
+            # a failed proof would give this frequency's tile the D,G bound (several times
+            # real μ near lightly damped modes): prove the rungs between the claim and it
+            for k in range(1, BOX_RUNGS + 1):
+                rung = claim * (top / claim) ** (k / (BOX_RUNGS + 1))
+                with blas_one_thread():
+                    proof, res = box_proof(abcd, st, w, rung, tol, max_nodes=box)
+                boxes["nodes"] += res.nodes
+                if proof is not None:
+                    boxes["proofs"] += 1
+                    boxes["rungs"] += 1
+                    proofs.append(proof)
+                    return proof, bb
+                if res.reason != "budget":
+                    break
         boxes["failed"] += 1
         return sc, bb
 
@@ -1039,6 +1057,12 @@ def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> No
 #: structures with at most this many real blocks get the branch and bound in the whole-axis
 #: certificate by default (``certify_bnb=None``)
 BNB_AUTO_BLOCKS = 6
+
+#: a box proof of the covering that spends its budget is tried at this many claims between
+#: its claim and the frequency's D,G bound (geometric), the lowest proven giving the tile's
+#: bound, instead of the D,G bound itself (a random modal LFT with 4 parameters, seed 3, at
+#: 0.0907 rad/s: exact real μ 0.0093, D,G 0.048, no proof of 0.0232 within 300 boxes)
+BOX_RUNGS = 3
 
 #: pure-real scalar structures up to this many blocks also get the vertex-ray search of
 #: :func:`_vertex_rays` (2**n rays).  Found needed on the lifting body's pitch loop with two

@@ -472,7 +472,9 @@ def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
 
     def claim(p) -> None:
         nonlocal target, nham
-        if isinstance(p, BoxProof):  # proven at its own claim (at most the target)
+        if isinstance(p, BoxProof):  # proven at its own claim
+            # (above the target when proven at a higher rung: the covering aims there next)
+            target = max(target, p.claim)
             p.lo, p.hi = p.interval()
             nham += len(p.leaves)
             done.append(p)
