@@ -16,9 +16,8 @@ import numpy as np
 from scipy.optimize import minimize_scalar
 
 from ifl_nb.frequency import freqresp
-from ifl_nb.threads import one_blas_thread
+from ifl_nb.threads import blas_one_thread, one_blas_thread
 
-from ..threads import blas_one_thread
 from .engine import MussvInfo, MussvOptions, mussv
 from .lower import eig_triples, track_eigenvalue, zero_frequency_lower
 from .structure import REAL, block_norms, delta_blocks, parse_blk

@@ -25,7 +25,7 @@ Measured (random modal LFTs, ``robust_stability`` without the certificate, 100-p
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy.optimize import linprog
@@ -161,5 +161,4 @@ def slp_crossing(
             continue
         best = cand
         trust = min(1.0, 1.5 * trust)
-    best.steps = steps
-    return best
+    return replace(best, steps=steps)  # (``start`` itself is left as given)
