@@ -52,6 +52,7 @@ import numpy as np
 import pandas as pd
 
 from ifl_nb.named import signal_name, unique_names
+from ifl_nb.threads import blas_one_thread
 
 __all__ = [
     "IFLError",
@@ -326,7 +327,7 @@ class UncertainPlant:
         """
         if self._perturb is None:
             raise IFLError("this UncertainPlant has no build function to check against")
-        with _one_blas_thread():
+        with blas_one_thread():
             return self._check()
 
     def _check(self) -> pd.DataFrame:
@@ -622,7 +623,7 @@ def extract_with(
     The many small dense solves and SVDs run with BLAS limited to one thread (scoped with
     ``threadpoolctl``): on a loaded machine a multi-threaded BLAS makes them 10-40x slower.
     """
-    with _one_blas_thread():
+    with blas_one_thread():
         return _extract_with(
             nominal_sys,
             perturb,
@@ -634,12 +635,6 @@ def extract_with(
             directions=directions,
             labels=labels,
         )
-
-
-def _one_blas_thread() -> Any:
-    from .threads import blas_one_thread
-
-    return blas_one_thread()
 
 
 def extract(

@@ -487,8 +487,11 @@ def centers_upper(sc: Scalings, m: np.ndarray, p0: np.ndarray, accuracy: float) 
         # start far from the optimum (T ranging over e^±27) the centres need more levels
         # than they are given
         q = sc.bounded(p0)
-        g = (lambda x: sc.ghat(x)) if sc.has_g else (lambda x: None)
-        if start_value(mn, sc.tmat(q), g(q)) <= start_value(mn, sc.tmat(p), g(p)):
+
+        def value(x):
+            return start_value(mn, sc.tmat(x), sc.ghat(x) if sc.has_g else None)
+
+        if value(q) <= value(p):
             p = q
     # the stopping rule of the centres (ν·gap ≤ accuracy·value) can fire on a plateau of
     # an ill-conditioned problem: from Newton's end point on the satellite's T11(4.08 rad/s)
