@@ -153,6 +153,8 @@ def test_a_proof_out_of_boxes_is_proven_at_a_higher_rung_not_given_the_dg_bound(
     sys = random_modal_lft(3, 5, seed=1)
     blk = [[-1, 0]] * 3
     kw = dict(certify=True, certify_bnb=True, cert_tol=5e-3, cert_bnb_nodes=30)
+    # (the second try of a failed proof from the whole box, which also closes this gap, off)
+    monkeypatch.setattr(analysis, "BOX_FRESH_BUDGET", 0)
     res = robust_stability(sys, blk, **kw)
     monkeypatch.setattr(analysis, "BOX_RUNGS", 0)
     plain = robust_stability(sys, blk, **kw)
@@ -173,3 +175,57 @@ def test_a_proof_out_of_boxes_is_proven_at_a_higher_rung_not_given_the_dg_bound(
                 mc = np.linalg.solve(np.eye(3) - mk * leaf.centre[None, :], mk)
                 assert check_lmi(mc * leaf.radius[None, :], leaf.d, leaf.g, 1.0)[1], (lo, hi)
         assert beta <= res.mu_upper * (1 + 1e-12)
+
+
+def _tiles_sound(sys, res, n):
+    """Every leaf's D,G inequality holds, checked from M(jω) directly, inside its tile."""
+    a = state_matrices(sys)
+    rng = np.random.default_rng(2)
+    for (lo, hi, beta), (w0, dl, _, g) in zip(res.intervals, res.interval_scalings, strict=True):
+        assert beta <= res.mu_upper * (1 + 1e-12)
+        if dl is not None:
+            continue
+        top = hi if np.isfinite(hi) else 10 * max(lo, w0, 1.0)
+        for mk in freqresp(a, np.r_[w0, lo + (top - lo) * rng.random(4)], method="direct"):
+            for leaf in g:
+                mc = np.linalg.solve(np.eye(n) - mk * leaf.centre[None, :], mk)
+                assert check_lmi(mc * leaf.radius[None, :], leaf.d, leaf.g, 1.0)[1], (lo, hi)
+
+
+def test_a_proof_that_inherited_too_many_boxes_is_tried_again_from_the_whole_box(monkeypatch):
+    """A box proof started from a neighbour's partition that spends its budget is tried
+    again from the whole box (``BOX_FRESH_BUDGET``) at the same claim before the claim is
+    raised: the certified bound stays at the lower bound × (1 + cert_tol); without the
+    second try (and without rungs) it is the D,G bound of the failed frequencies."""
+    import ifl_nb.mu.analysis as analysis
+    import ifl_nb.mu.certificate as certificate
+
+    sys = random_modal_lft(3, 5, seed=1)
+    blk = [[-1, 0]] * 3
+    calls = []
+    real_proof = certificate.box_proof
+
+    def spy(abcd, st, w, claim, tol, **kw):
+        out = real_proof(abcd, st, w, claim, tol, **kw)
+        calls.append((w, claim, kw.get("start") is not None, kw["max_nodes"], out[1].reason))
+        return out
+
+    monkeypatch.setattr(certificate, "box_proof", spy)
+    monkeypatch.setattr(analysis, "BOX_RUNGS", 0)
+    kw = dict(certify=True, certify_bnb=True, cert_tol=5e-3, cert_bnb_nodes=30)
+    res = robust_stability(sys, blk, **kw)
+    # every budget failure of an inherited partition is followed by a fresh try there
+    retried = 0
+    for k, (w, claim, inherited, _, reason) in enumerate(calls):
+        if inherited and reason == "budget":
+            w2, claim2, inherited2, nodes2, _ = calls[k + 1]
+            assert (w2, claim2, inherited2, nodes2) == (w, claim, False, 60)
+            retried += 1
+    assert retried > 0
+    monkeypatch.setattr(analysis, "BOX_FRESH_BUDGET", 0)
+    plain = robust_stability(sys, blk, **kw)
+    assert res.axis_certified and plain.axis_certified
+    assert res.mu_upper <= res.mu_lower * 1.006  # measured 1.0051: (1 + cert_tol) above it
+    assert res.mu_upper < 0.8 * plain.mu_upper
+    assert res.margin_lower <= referee_margin(sys, 3, samples=100) * (1 + 1e-9)
+    _tiles_sound(sys, res, 3)

@@ -82,3 +82,41 @@ def test_satellite_zero_frequency_bounds_meet():
     assert not info.fallback[0]
     assert bnd[1] > 0
     assert bnd[1] <= bnd[0] <= 1.02 * bnd[1]
+
+
+def test_the_centre_scaling_certifies_the_level_and_holds_on_a_wider_interval():
+    """The analytic centre of the scalings certifying β (``centre_scaling``) certifies β
+    (LMI checked directly) and stays valid over a wider frequency interval than the D,G
+    optimum: checked by evaluating both LMIs on a fine frequency grid around ω0 (not with
+    the covering's Hamiltonian test), on a 2-parameter modal problem whose μ is within 1 %
+    of the level over a wide band (the covering crept there, 0.2 % of ω per frequency)."""
+    from ifl_nb.frequency import freqresp
+    from ifl_nb.mu.centers import centre_scaling
+    from ifl_nb.mu.problems import random_modal_lft
+
+    sys = random_modal_lft(2, 3, seed=2)
+    abcd = tuple(np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
+    st = parse_blk([[-1, 0]] * 2)
+    level = 0.11749  # the covering's target there
+    w0 = 0.04
+    m0 = freqresp(abcd, [w0], method="direct")[0]
+    bnd, info = mussv(m0, [[-1, 0]] * 2)
+    assert bnd[0] < level
+    d, g = info.dl[0], info.g[0]
+    dc, gc = centre_scaling(st, m0, d, g, level)
+    assert check_lmi(m0, dc, gc, level**2)[1]
+    assert np.allclose(dc, np.diag(np.diag(dc))) and np.allclose(gc, gc.conj().T)
+
+    def reach(dd, gg):
+        """Relative half-width of the frequency band around w0 where (dd, gg) certifies."""
+        out = []
+        for sgn in (1.0, -1.0):
+            ws = w0 * (1.0 + sgn * np.geomspace(1e-5, 0.2, 400))
+            ok = [check_lmi(mk, dd, gg, level**2)[1] for mk in freqresp(abcd, ws, method="direct")]
+            first_bad = ok.index(False) if False in ok else len(ok)
+            out.append(abs(ws[max(first_bad - 1, 0)] / w0 - 1.0))
+        return min(out)
+
+    assert reach(dc, gc) > 4.0 * reach(d, g)  # measured 8.7x by the Hamiltonian test
+    # a scaling that does not certify the level gets no centre
+    assert centre_scaling(st, m0, d, g, 0.9 * bnd[0]) is None

@@ -226,3 +226,52 @@ def test_rank_one_whole_axis_lower_bound_is_exact(sharp, kinds):
     assert peak * (1 - 1e-9) <= res.mu_upper <= peak * 1.011
     assert abs(res.closed_loop_pole.real) < 1e-6 * res.critical_frequency
     assert res.closed_loop_pole.imag == pytest.approx(res.critical_frequency, rel=1e-6)
+
+
+def _creeping_covering(monkeypatch, max_points):
+    """cover_axis on scalings of bound 1 whose certified intervals are ±h·ω wide, h
+    growing with the slack of the target (h = 0.2 (target - 1)): at the first target
+    (1.005, h = 1e-3) the covering creeps across [0.5, 0.6] (~50 frequencies)."""
+    import ifl_nb.mu.certificate as certificate
+    from ifl_nb.mu.certificate import Scaling, cover_axis
+
+    def fake_interval(abcd, sc, beta):
+        if sc.omega == 0.0:
+            return 0.0, 0.5
+        if sc.omega >= 2.0:
+            return 0.6, np.inf
+        h = 0.2 * (beta / sc.beta - 1.0)
+        return sc.omega * (1.0 - h), sc.omega * (1.0 + h)
+
+    def scaling(w):
+        e = np.zeros((1, 1))
+        return Scaling(float(w), 1.0, e, e, e, e, e, e)
+
+    monkeypatch.setattr(certificate, "interval", fake_interval)
+    solved = []
+
+    def solve(w, target):
+        solved.append(w)
+        return scaling(w), np.array([1.0, 0.99])
+
+    cov = cover_axis(
+        None, [scaling(0.0), scaling(2.0)], solve, tol=5e-3, max_points=max_points, target=1.005
+    )
+    return cov, solved
+
+
+def test_a_creeping_covering_keeps_its_target_while_the_budget_lasts(monkeypatch):
+    """Narrow intervals (a lightly damped mode's flank) make the covering creep; it buys
+    slack (a 2 % higher target) only in the second half of its budget of new frequencies
+    (``STALL_AFTER``).  With budget to spare it keeps the target: before, it raised it after
+    12 narrow steps whatever the budget (a 3-parameter problem's interval then went from
+    0.5 % to 13 % wide with every box proof successful)."""
+    cov, solved = _creeping_covering(monkeypatch, max_points=400)
+    assert cov.certified
+    assert 20 < len(solved) < 200
+    assert cov.beta == pytest.approx(1.005, rel=1e-12)
+    # a budget that creeping would exhaust: raised once half of it is spent, then certified
+    cov, solved = _creeping_covering(monkeypatch, max_points=60)
+    assert cov.certified
+    assert cov.beta > 1.02
+    assert len(solved) >= 30

@@ -491,7 +491,7 @@ def robust_stability(
     remove_hidden: bool = False,
     certify: bool = False,
     cert_tol: float = 1e-2,
-    cert_max_points: int = 300,
+    cert_max_points: int = 600,
     certify_bnb: bool | None = None,
     cert_bnb_nodes: int = 300,
     on_point=None,
@@ -550,6 +550,9 @@ def robust_stability(
         (larger: wider intervals, fewer frequencies, a looser bound).
     cert_max_points : int
         Budget of new frequencies of the covering (``axis_certified`` False when spent).
+        Where the covering creeps (lightly damped modes) it buys slack, a 2 % higher
+        target, but only in the second half of this budget
+        (``ifl_nb.mu.certificate.STALL_AFTER``).
     certify_bnb : bool or None
         With ``certify``, on square structures with real blocks: aim the covering at the
         best lower bound × (1 + ``cert_tol``) instead of the grid's D,G peak, and prove a
@@ -717,6 +720,7 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
     bound is above the covering's target is proven below it by branch and bound on the
     real blocks (:func:`ifl_nb.mu.certificate.box_proof`) before the target is raised.
     """
+    from .centers import centre_scaling
     from .certificate import box_proof, cover_axis, make_scaling, response, with_modal_form
     from .lower import certify as certify_delta
 
@@ -737,7 +741,7 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
     if box is not None and best.lo_v > 0:
         target = min(target, best.lo_v * (1.0 + tol))
     deltas = {}
-    boxes = {"nodes": 0, "proofs": 0, "failed": 0, "rungs": 0}
+    boxes = {"nodes": 0, "proofs": 0, "failed": 0, "rungs": 0, "fresh": 0}
     proofs: list = []  # BoxProofs so far (the nearest in ω of the same claim starts the next)
 
     def solve(w, level):
@@ -756,7 +760,17 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
             )
             with blas_one_thread():
                 proof, res = box_proof(abcd, st, w, claim, tol, max_nodes=box, start=start)
-            boxes["nodes"] += res.nodes
+                boxes["nodes"] += res.nodes
+                inherited = start is not None and BOX_FRESH_BUDGET > 0
+                if proof is None and res.reason == "budget" and inherited:
+                    # an inherited partition grows from proof to proof (boxes split for
+                    # earlier frequencies stay split): a fresh search fits this frequency
+                    # (see BOX_FRESH_BUDGET)
+                    proof, res = box_proof(
+                        abcd, st, w, claim, tol, max_nodes=BOX_FRESH_BUDGET * box
+                    )
+                    boxes["nodes"] += res.nodes
+                    boxes["fresh"] += 1
             if proof is not None:
                 boxes["proofs"] += 1
                 proofs.append(proof)
@@ -789,7 +803,17 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
         boxes["failed"] += 1
         return sc, bb
 
-    cov = cover_axis(abcd, pts, solve, tol=tol, max_points=max_points, target=target)
+    centre = None
+    if st.square and st.n == st.m_rows and st.n <= CENTRE_MAX_N:
+
+        def centre(p, level):
+            dl, _, g = p.raw
+            m = response(abcd, np.array([p.omega]))[0]
+            with blas_one_thread():
+                dg = centre_scaling(st, m, dl, g, level)
+            return None if dg is None else make_scaling(abcd, p.omega, dg[0], dg[0], dg[1])
+
+    cov = cover_axis(abcd, pts, solve, tol=tol, max_points=max_points, target=target, centre=centre)
     cov.boxes = boxes
     for w, bb in cov.new_points:
         extra.add(w, bb)
@@ -1062,6 +1086,18 @@ BNB_AUTO_BLOCKS = 6
 #: bound, instead of the D,G bound itself (a random modal LFT with 4 parameters, seed 3, at
 #: 0.0907 rad/s: exact real μ 0.0093, D,G 0.048, no proof of 0.0232 within 300 boxes)
 BOX_RUNGS = 3
+
+#: a box proof started from a neighbour's partition that spends its budget is tried again
+#: from the whole box with this many times the budget, before the rungs.  Inherited
+#: partitions only grow (boxes split for earlier frequencies stay split); measured with
+#: ``bench/bench_gap.py`` (``cert_tol=5e-3``): 4 parameters seed 3 73 % -> 47 %, 6 seed 2
+#: 156 % -> 128 %, 6 seed 3 113 % -> 76 %, 6 seed 1 29 % -> 31 % (against the same budget
+#: for the fresh try), at up to 1.7x the time.  0 turns the second try off.
+BOX_FRESH_BUDGET = 2
+
+#: structures of at most this many (padded) rows get the analytic-centre scaling of
+#: :func:`ifl_nb.mu.centers.centre_scaling` for every D,G scaling of the covering
+CENTRE_MAX_N = 16
 
 #: pure-real scalar structures up to this many blocks also get the vertex-ray search of
 #: :func:`_vertex_rays` (2**n rays).  Found needed on the lifting body's pitch loop with two

@@ -41,6 +41,7 @@ import scipy.linalg as sla
 from ifl_nb.frequency import freqresp, modal_form
 
 from ..threads import blas_one_thread
+from .centers import centre_scaling
 
 #: relative tolerance on the real part of a Hamiltonian eigenvalue to call it imaginary
 #: (a candidate crossing; each is checked by evaluating Φ, so generous is safe)
@@ -57,6 +58,14 @@ LEVEL_MARGIN = 1e-5
 BOX_LEAF_LEVEL = 0.8
 
 
+#: box proofs of structures of at most this many blocks centre their leaves' scalings, at
+#: this level (against 1).  Measured on ``random_modal_lft(3, 5)`` seeds 1 and 3,
+#: ``robust_stability(certify=True)``: 104 and 307 frequencies (7.9 s and 22.6 s) without,
+#: 94 and 153 (9.7 s, 13.4 s) centred at the leaf level 0.8, 84 and 145 (7.5 s, 10.1 s) at 1
+CENTRE_LEAF_MAX_N = 16
+CENTRE_LEAF_LEVEL = 0.99
+
+
 #: the covering raises its target by max(tol, STALL_RAISE) after STALL_POINTS consecutive
 #: new frequencies whose intervals each advance the covering by less than STALL_WIDTH·ω.
 #: Measured on a 3-parameter modal problem (damping 0.5 %, cert_tol 5e-3): the 300-point
@@ -64,6 +73,12 @@ BOX_LEAF_LEVEL = 0.8
 STALL_POINTS = 12
 STALL_WIDTH = 2e-3
 STALL_RAISE = 0.02
+#: ... but only once this fraction of the budget of new frequencies is spent.  Measured on
+#: ``bench/bench_gap.py``, 3 parameters seed 3 (``cert_tol=5e-3``): raised from the start,
+#: the target went up six times near the 0.1 rad/s mode and the margin interval was 13 %
+#: wide, every box proof having succeeded; raised only in the second half of a budget of
+#: 600, 0.50 % with 357 frequencies
+STALL_AFTER = 0.5
 
 
 @dataclass
@@ -339,6 +354,7 @@ def box_proof(
     max_nodes: int = 400,
     leaf_level: float = BOX_LEAF_LEVEL,
     start: BoxProof | None = None,
+    centre: bool = True,
 ):
     """Branch and bound at ``omega`` proving ``μ < claim`` (:func:`ifl_nb.mu.branch.
     prove_upper`), as a :class:`BoxProof` (``beta = claim / (1 + tol)``).
@@ -347,6 +363,9 @@ def box_proof(
     claim): room for its scaling to stay valid on an interval around ``omega``.  ``start``:
     a proof of the same claim at a nearby frequency, whose boxes (and their scalings) the
     search starts from: only the boxes its scalings no longer certify are solved again.
+    ``centre``: each leaf's scalings are replaced by the analytic centre of those that
+    certify it at ``CENTRE_LEAF_LEVEL`` (:func:`ifl_nb.mu.centers.centre_scaling`;
+    structures of at most ``CENTRE_LEAF_MAX_N`` blocks), valid on a wider interval.
 
     Returns ``(proof or None, BranchResult)``: None when the search did not prove the claim
     (budget, a destabilising Δ found: ``result.delta``), or a leaf's centre loop is not
@@ -368,14 +387,26 @@ def box_proof(
     )
     for leaf in res.leaves:
         cdiag = np.zeros(n)
-        _, _, rdiag = box_matrices(st, m, claim, leaf.centre, leaf.radius)
+        _, n_mat, rdiag = box_matrices(st, m, claim, leaf.centre, leaf.radius)
         for k, b in enumerate(reals):
             cdiag[b.sl] = leaf.centre[k]
         real = box_realisation(abcd, cdiag, rdiag)
         if real[0].shape[0] and np.max(np.linalg.eigvals(real[0]).real) >= 0:
             return None, res
         # (no modal form: the interval evaluates each leaf at a few frequencies only)
-        sc = make_scaling(real, omega, leaf.d, leaf.d, leaf.g)
+        sc = None
+        if centre and n <= CENTRE_LEAF_MAX_N:
+            # the centre of the scalings that certify the leaf at level 1 (its interval's
+            # level): a wider interval than the optimum's
+            dg = centre_scaling(st, n_mat * rdiag[None, :], leaf.d, leaf.g, CENTRE_LEAF_LEVEL)
+            if dg is not None:
+                sc = make_scaling(real, omega, dg[0], dg[0], dg[1])
+                if sc is not None and sc.beta < CENTRE_LEAF_LEVEL:
+                    leaf.d, leaf.g = dg
+                else:
+                    sc = None
+        if sc is None:
+            sc = make_scaling(real, omega, leaf.d, leaf.d, leaf.g)
         if sc is None:
             return None, res
         proof.leaves.append((real, sc))
@@ -405,8 +436,9 @@ class Covering:
         Number of Hamiltonian eigenvalue problems solved.
     boxes : dict
         Branch and bound of the covering (``solve`` returning :class:`BoxProof`): boxes
-        examined (``"nodes"``), frequencies proven (``"proofs"``) and not (``"failed"``);
-        set by the caller.
+        examined (``"nodes"``), frequencies proven (``"proofs"``) and not (``"failed"``),
+        proofs at a higher rung (``"rungs"``) and second tries from the whole box of an
+        inherited partition that spent its budget (``"fresh"``); set by the caller.
     """
 
     intervals: np.ndarray
@@ -427,6 +459,7 @@ def cover_axis(
     tol: float = 1e-3,
     max_points: int = 400,
     target: float | None = None,
+    centre: Callable[[Scaling, float], Scaling | None] | None = None,
 ) -> Covering:
     """Cover [0, ∞) with certified intervals (see the module docstring).
 
@@ -448,6 +481,11 @@ def cover_axis(
         The first target β (default: the largest own bound of ``points`` × (1 + tol)).
         A given point whose own bound is above it is not used (it does not raise the
         target); a new point's does.
+    centre : callable, optional
+        ``centre(scaling, β) -> Scaling or None``: another scaling at the same frequency
+        that certifies β (e.g. :func:`ifl_nb.mu.centers.centre_scaling`'s), tried first
+        for each D,G scaling the covering claims (the given one when it returns None or
+        its interval is empty).
 
     Returns
     -------
@@ -458,10 +496,10 @@ def cover_axis(
         raise ValueError("cover_axis: no solved scaling to start from")
     with blas_one_thread():
         # small dense problems: threaded BLAS only adds overhead and contention
-        return _cover(abcd, pts, solve, tol, max_points, target)
+        return _cover(abcd, pts, solve, tol, max_points, target, centre)
 
 
-def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
+def _cover(abcd, pts, solve, tol, max_points, target, centre) -> Covering:
     if target is None or not np.isfinite(target):
         target = max(p.beta for p in pts) * (1.0 + tol)
     done: list[Scaling] = []
@@ -470,7 +508,7 @@ def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
     new_points: list = []
     nham = 0
 
-    def claim(p) -> None:
+    def claim(p):
         nonlocal target, nham
         if isinstance(p, BoxProof):  # proven at its own claim
             # (above the target when proven at a higher rung: the covering aims there next)
@@ -478,13 +516,23 @@ def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
             p.lo, p.hi = p.interval()
             nham += len(p.leaves)
             done.append(p)
-            return
+            return p
         if p.beta * (1.0 + tol) > target:
             target = p.beta * (1.0 + tol)
+        q = centre(p, target) if centre is not None else None
+        if q is not None:
+            # the centre of the scalings that certify the target: a wider interval
+            q.claim = target
+            q.lo, q.hi = interval(abcd, q, target)
+            nham += 1
+            if q.hi > q.lo:
+                done.append(q)
+                return q
         p.claim = target
         p.lo, p.hi = interval(abcd, p, target)
         nham += 1
         done.append(p)
+        return p
 
     # ω = 0 first (when solved), then sweep the first gap from the left
     if pending[0].omega == 0.0:
@@ -511,13 +559,13 @@ def _cover(abcd, pts, solve, tol, max_points, target) -> Covering:
         new_points.append((w, bnds))
         if sc is None:
             break
-        claim(sc)
+        sc = claim(sc)
         # step control: longer steps while the new intervals reach back to the gap's start
         kappa = min(kappa * 1.3, 4.0) if sc.lo < x else max(kappa * 0.5, 0.2)
         # a steep flank of a lightly damped mode: a fixed scaling holds on ~slack·ζ·ω only;
         # when the covering creeps, buy slack (a looser bound) rather than spend the budget
         stall = stall + 1 if sc.hi - max(sc.lo, x) < STALL_WIDTH * w else 0
-        if stall >= STALL_POINTS:
+        if stall >= STALL_POINTS and solved_new >= STALL_AFTER * max_points:
             target *= 1.0 + max(tol, STALL_RAISE)
             stall = 0
     tiles, owners = _tiles(done)
