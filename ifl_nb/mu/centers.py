@@ -493,8 +493,10 @@ def to_params(sc, d: np.ndarray, g: np.ndarray) -> np.ndarray:
     return p
 
 
-#: Newton steps of :func:`centre_scaling`'s centring
+#: Newton steps of :func:`centre_scaling`'s centring, and the Newton decrement² at which
+#: it stops (an approximate centre is as good: the interval is then found exactly)
 CENTRE_MAXITER = 50
+CENTRE_TOL = 0.05
 
 
 def centre_scaling(
@@ -534,13 +536,14 @@ def centre_scaling(
     ghat = t0i.conj().T @ np.asarray(g, complex) @ t0i
     use_g = any(b.kind == REAL for b in struct.blocks)
     lay = _Layout(struct, use_g)
-    rho = G_RADIUS * np.sqrt(n)
-    bar = _Barrier(lay, mt, rho, 1.0)
     x = lay.coords(np.eye(n, dtype=complex), ghat if use_g else np.zeros((n, n), complex))
+    # (an optimum can have a huge G, e.g. where real μ is 0: the ball holds the start)
+    rho = max(G_RADIUS * np.sqrt(n), 2.0 * float(np.linalg.norm(x[lay.nd :])))
+    bar = _Barrier(lay, mt, rho, 1.0)
     lam = float(beta) ** 2
     if not np.isfinite(bar.value(x, lam)):
         return None
-    x, _ = _center(bar, x, lam, CENTRE_MAXITER, 1e-8)
+    x, _ = _center(bar, x, lam, CENTRE_MAXITER, CENTRE_TOL)
     dc, gc = lay.dg(x)
     dc = t0.conj().T @ dc @ t0
     gc = t0.conj().T @ gc @ t0

@@ -64,6 +64,8 @@ BOX_LEAF_LEVEL = 0.8
 #: 94 and 153 (9.7 s, 13.4 s) centred at the leaf level 0.8, 84 and 145 (7.5 s, 10.1 s) at 1
 CENTRE_LEAF_MAX_N = 16
 CENTRE_LEAF_LEVEL = 0.99
+#: rounds of :meth:`BoxProof.interval` (each centres the leaves limiting the intersection)
+CENTRE_ROUNDS = 8
 
 
 #: the covering raises its target by max(tol, STALL_RAISE) after STALL_POINTS consecutive
@@ -321,6 +323,10 @@ class BoxProof:
         Boxes examined by the branch and bound.
     boxes : list of Leaf
         The leaves (centre, half-widths, D, G) of :func:`ifl_nb.mu.branch.prove_upper`.
+    centres : list
+        Per leaf, a callable giving the leaf's centre scaling and its ``(D, G)`` (None
+        when there is none), or None; used by :meth:`interval`, which keeps a centre
+        scaling where it widens the leaf's interval (and sets the leaf's ``d``, ``g``).
     """
 
     omega: float
@@ -331,16 +337,43 @@ class BoxProof:
     hi: float = np.nan
     nodes: int = 0
     boxes: list = field(default_factory=list, repr=False)
+    centres: list = field(default_factory=list, repr=False)
 
     def interval(self) -> tuple[float, float]:
-        """Intersection of the leaves' certified intervals around ``omega``."""
-        lo, hi = 0.0, np.inf
+        """Intersection of the leaves' certified intervals around ``omega``.
+
+        With ``centres`` (one callable per leaf, or None), the leaves that limit the
+        intersection are re-scaled by their centre scaling (:func:`ifl_nb.mu.centers.
+        centre_scaling`) and their intervals found again, until the limiting leaves are
+        centred ones (at most ``CENTRE_ROUNDS`` rounds): most leaves never limit it.
+        """
         w0 = self.omega
+        ivs = []
         for abcd, sc in self.leaves:
-            a_lo, a_hi = interval(abcd, sc, 1.0)
-            lo, hi = max(lo, a_lo), min(hi, a_hi)
-            if hi <= w0 and lo >= w0:
+            ivs.append(interval(abcd, sc, 1.0))
+            if ivs[-1][1] <= w0 and ivs[-1][0] >= w0:
+                return ivs[-1]
+        done = [f is None for f in self.centres] if self.centres else [True] * len(ivs)
+        for _ in range(CENTRE_ROUNDS):
+            lows = np.array([v[0] for v in ivs])
+            highs = np.array([v[1] for v in ivs])
+            limit = {int(np.argmax(lows)), int(np.argmin(highs))}
+            todo = [k for k in limit if not done[k]]
+            if not todo:
                 break
+            for k in todo:
+                done[k] = True
+                got = self.centres[k]()
+                if got is None:
+                    continue
+                sc, (d, g) = got
+                iv = interval(self.leaves[k][0], sc, 1.0)
+                if iv[1] - iv[0] > ivs[k][1] - ivs[k][0] and iv[0] < w0 < iv[1]:
+                    ivs[k] = iv
+                    self.leaves[k] = (self.leaves[k][0], sc)
+                    self.boxes[k].d, self.boxes[k].g = d, g
+        lo = max(v[0] for v in ivs)
+        hi = min(v[1] for v in ivs)
         return lo, hi
 
 
@@ -394,23 +427,32 @@ def box_proof(
         if real[0].shape[0] and np.max(np.linalg.eigvals(real[0]).real) >= 0:
             return None, res
         # (no modal form: the interval evaluates each leaf at a few frequencies only)
-        sc = None
-        if centre and n <= CENTRE_LEAF_MAX_N:
-            # the centre of the scalings that certify the leaf at level 1 (its interval's
-            # level): a wider interval than the optimum's
-            dg = centre_scaling(st, n_mat * rdiag[None, :], leaf.d, leaf.g, CENTRE_LEAF_LEVEL)
-            if dg is not None:
-                sc = make_scaling(real, omega, dg[0], dg[0], dg[1])
-                if sc is not None and sc.beta < CENTRE_LEAF_LEVEL:
-                    leaf.d, leaf.g = dg
-                else:
-                    sc = None
-        if sc is None:
-            sc = make_scaling(real, omega, leaf.d, leaf.d, leaf.g)
+        sc = make_scaling(real, omega, leaf.d, leaf.d, leaf.g)
         if sc is None:
             return None, res
+        cen = None
+        if centre and n <= CENTRE_LEAF_MAX_N:
+            cen = _leaf_centre(st, n_mat * rdiag[None, :], leaf, real, omega)
+        proof.centres.append(cen)
         proof.leaves.append((real, sc))
     return proof, res
+
+
+def _leaf_centre(st, mp, leaf, real, omega):
+    """The callable of :attr:`BoxProof.centres` for one leaf (matrix ``mp`` at ``omega``)."""
+
+    def centred():
+        # the centre of the scalings that certify the leaf at CENTRE_LEAF_LEVEL (against
+        # the interval's level 1): a wider interval than the optimum's
+        dg = centre_scaling(st, mp, leaf.d, leaf.g, CENTRE_LEAF_LEVEL)
+        if dg is None:
+            return None
+        sc = make_scaling(real, omega, dg[0], dg[0], dg[1])
+        if sc is None or not sc.beta < CENTRE_LEAF_LEVEL:
+            return None
+        return sc, dg
+
+    return centred
 
 
 @dataclass
