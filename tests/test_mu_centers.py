@@ -120,3 +120,27 @@ def test_the_centre_scaling_certifies_the_level_and_holds_on_a_wider_interval():
     assert reach(dc, gc) > 4.0 * reach(d, g)  # measured 8.7x by the Hamiltonian test
     # a scaling that does not certify the level gets no centre
     assert centre_scaling(st, m0, d, g, 0.9 * bnd[0]) is None
+
+
+def test_a_centre_is_found_from_an_optimum_with_a_huge_g():
+    """Where real μ is 0 (the same problem at 0.43 rad/s) the D,G optimum has |G| ~ 1e5,
+    outside the default G ball: the centre is still sought from it (the ball is widened to
+    hold the start) and certifies the level; its interval is as wide as the start's
+    there (measured 7.0e-4 of ω both: the limit is real μ's jump from 0.084 at 0.42 rad/s
+    to 0, not the size of G)."""
+    from ifl_nb.frequency import freqresp
+    from ifl_nb.mu.centers import centre_scaling
+    from ifl_nb.mu.problems import random_modal_lft
+
+    sys = random_modal_lft(2, 3, seed=2)
+    abcd = tuple(np.asarray(x, float) for x in (sys.A, sys.B, sys.C, sys.D))
+    st = parse_blk([[-1, 0]] * 2)
+    m0 = freqresp(abcd, [0.43], method="direct")[0]
+    bnd, info = mussv(m0, [[-1, 0]] * 2)
+    d, g = info.dl[0], info.g[0]
+    assert bnd[0] < 1e-3 and np.abs(g).max() > 1e4
+    got = centre_scaling(st, m0, d, g, 0.11749)
+    assert got is not None
+    dc, gc = got
+    assert check_lmi(m0, dc, gc, 0.11749**2)[1]
+    assert np.allclose(dc, np.diag(np.diag(dc))) and np.all(np.linalg.eigvalsh(dc) > 0)

@@ -1096,7 +1096,11 @@ BOX_RUNGS = 3
 BOX_FRESH_BUDGET = 2
 
 #: structures of at most this many (padded) rows get the analytic-centre scaling of
-#: :func:`ifl_nb.mu.centers.centre_scaling` for every D,G scaling of the covering
+#: :func:`ifl_nb.mu.centers.centre_scaling` for every D,G scaling of the covering (the
+#: wider of its interval and the optimum's is kept).  Measured on ``random_modal_lft``
+#: with 10 states, ``robust_stability(certify=True)``: 2 parameters seed 2 (40-point grid,
+#: cert_tol 5e-3) 138 -> 105 frequencies; 3 parameters seeds 1 and 3 (20 points, 1e-2)
+#: 83 -> 78 and 153 -> 132.  Keeping the centre's interval whatever its width: 287, 86, 139
 CENTRE_MAX_N = 16
 
 #: pure-real scalar structures up to this many blocks also get the vertex-ray search of

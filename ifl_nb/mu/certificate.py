@@ -525,9 +525,8 @@ def cover_axis(
         target); a new point's does.
     centre : callable, optional
         ``centre(scaling, β) -> Scaling or None``: another scaling at the same frequency
-        that certifies β (e.g. :func:`ifl_nb.mu.centers.centre_scaling`'s), tried first
-        for each D,G scaling the covering claims (the given one when it returns None or
-        its interval is empty).
+        that certifies β (e.g. :func:`ifl_nb.mu.centers.centre_scaling`'s), tried for
+        each D,G scaling the covering claims; the one with the wider interval is kept.
 
     Returns
     -------
@@ -561,18 +560,17 @@ def _cover(abcd, pts, solve, tol, max_points, target, centre) -> Covering:
             return p
         if p.beta * (1.0 + tol) > target:
             target = p.beta * (1.0 + tol)
-        q = centre(p, target) if centre is not None else None
-        if q is not None:
-            # the centre of the scalings that certify the target: a wider interval
-            q.claim = target
-            q.lo, q.hi = interval(abcd, q, target)
-            nham += 1
-            if q.hi > q.lo:
-                done.append(q)
-                return q
         p.claim = target
         p.lo, p.hi = interval(abcd, p, target)
         nham += 1
+        q = centre(p, target) if centre is not None else None
+        if q is not None:
+            # the centre of the scalings that certify the target: often a wider interval
+            q.claim = target
+            q.lo, q.hi = interval(abcd, q, target)
+            nham += 1
+            if q.lo < p.omega < q.hi and q.hi - q.lo > p.hi - p.lo:
+                p = q
         done.append(p)
         return p
 

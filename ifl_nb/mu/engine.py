@@ -461,10 +461,11 @@ def mussv_stack(
             dall[k], gall[k] = ur.d, ur.g
             lmi[k], fb[k], uit[k] = ur.residual, ur.fallback, ur.iterations
             p_prev = ur.params
-            tm = sc.tmat(ur.params)
-            mh = np.linalg.solve(tm.T, (tm @ m).T).T
-            u, _, _ = np.linalg.svd(mh)
-            vecs = (np.linalg.solve(tm, u[:, 0]), tm.conj().T @ u[:, 0])
+            if opts.lower:  # the lower bound's start: the scaled matrix's top vectors
+                tm = sc.tmat(ur.params)
+                mh = np.linalg.solve(tm.T, (tm @ m).T).T
+                u, _, _ = np.linalg.svd(mh)
+                vecs = (np.linalg.solve(tm, u[:, 0]), tm.conj().T @ u[:, 0])
         if opts.lower:
             lr = lower_bound(
                 st,

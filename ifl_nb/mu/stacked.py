@@ -354,7 +354,7 @@ def upper_stack(
     s2 = np.linalg.norm(sd._parts(pp1, m1)[0], 2, axis=(1, 2))
     sc_all = scale[idx] * s2
     mn = m / sc_all[:, None, None]
-    pinit = np.stack([sc.perron(x) for x in mn])
+    pinit = pp1  # (the Perron start is scale-invariant: mn = m1 / s2)
     p = pinit.copy()
     warm = np.zeros(idx.size, bool)
     if p0 is not None:
