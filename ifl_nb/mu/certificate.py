@@ -58,10 +58,12 @@ LEVEL_MARGIN = 1e-5
 BOX_LEAF_LEVEL = 0.8
 
 
-#: box proofs of structures of at most this many blocks centre their leaves' scalings, at
-#: this level (against 1).  Measured on ``random_modal_lft(3, 5)`` seeds 1 and 3,
-#: ``robust_stability(certify=True)``: 104 and 307 frequencies (7.9 s and 22.6 s) without,
-#: 94 and 153 (9.7 s, 13.4 s) centred at the leaf level 0.8, 84 and 145 (7.5 s, 10.1 s) at 1
+#: box proofs of structures of at most this many blocks centre the scalings of the leaves
+#: that limit their interval, at this level (against 1).  Measured on
+#: ``random_modal_lft(3, 5)`` seeds 1 and 3, ``robust_stability(certify=True)``: 104 and 307
+#: frequencies (7.9 s and 22.6 s) without; every leaf centred at the leaf level 0.8: 94 and
+#: 153 (9.7 s, 13.4 s), at 0.99: 84 and 145 (7.5 s, 10.1 s); only the limiting leaves, at
+#: 0.99 (with the covering's D,G tiles centred too): 78 and 129 (7.3 s, 8.0 s)
 CENTRE_LEAF_MAX_N = 16
 CENTRE_LEAF_LEVEL = 0.99
 #: rounds of :meth:`BoxProof.interval` (each centres the leaves limiting the intersection)
@@ -396,9 +398,10 @@ def box_proof(
     claim): room for its scaling to stay valid on an interval around ``omega``.  ``start``:
     a proof of the same claim at a nearby frequency, whose boxes (and their scalings) the
     search starts from: only the boxes its scalings no longer certify are solved again.
-    ``centre``: each leaf's scalings are replaced by the analytic centre of those that
-    certify it at ``CENTRE_LEAF_LEVEL`` (:func:`ifl_nb.mu.centers.centre_scaling`;
-    structures of at most ``CENTRE_LEAF_MAX_N`` blocks), valid on a wider interval.
+    ``centre``: the leaves that limit the proof's interval get the analytic centre of the
+    scalings that certify them at ``CENTRE_LEAF_LEVEL`` (:func:`ifl_nb.mu.centers.
+    centre_scaling`, in :meth:`BoxProof.interval`; structures of at most
+    ``CENTRE_LEAF_MAX_N`` blocks), kept where its interval is wider.
 
     Returns ``(proof or None, BranchResult)``: None when the search did not prove the claim
     (budget, a destabilising Δ found: ``result.delta``), or a leaf's centre loop is not
