@@ -160,33 +160,23 @@ def test_a_proof_out_of_boxes_is_proven_at_a_higher_rung_not_given_the_dg_bound(
     plain = robust_stability(sys, blk, **kw)
     assert res.axis_certified and plain.axis_certified
     assert res.mu_lower == pytest.approx(plain.mu_lower)
-    assert res.mu_upper < 0.8 * plain.mu_upper  # measured: 0.1076 against 0.1862
+    assert res.mu_upper < 0.8 * plain.mu_upper  # measured: 0.1244 against 0.1655
     assert res.margin_lower <= referee_margin(sys, 3, samples=100) * (1 + 1e-9)
+    _tiles_sound(sys, res, 3)
+
+
+def _tiles_sound(sys, res, n, samples=6):
+    """Every tile's β is at most ``mu_upper``, and every leaf's D,G inequality holds,
+    checked from M(jω) directly, at its frequency and ``samples`` random ones of its tile."""
     a = state_matrices(sys)
     rng = np.random.default_rng(1)
     for (lo, hi, beta), (w0, dl, _, g) in zip(res.intervals, res.interval_scalings, strict=True):
-        if dl is not None:
-            continue
-        top = hi if np.isfinite(hi) else 10 * max(lo, w0, 1.0)
-        ws = np.r_[w0, lo + (top - lo) * rng.random(6)]
-        m = freqresp(a, ws, method="direct")
-        for mk in m:
-            for leaf in g:
-                mc = np.linalg.solve(np.eye(3) - mk * leaf.centre[None, :], mk)
-                assert check_lmi(mc * leaf.radius[None, :], leaf.d, leaf.g, 1.0)[1], (lo, hi)
-        assert beta <= res.mu_upper * (1 + 1e-12)
-
-
-def _tiles_sound(sys, res, n):
-    """Every leaf's D,G inequality holds, checked from M(jω) directly, inside its tile."""
-    a = state_matrices(sys)
-    rng = np.random.default_rng(2)
-    for (lo, hi, beta), (w0, dl, _, g) in zip(res.intervals, res.interval_scalings, strict=True):
         assert beta <= res.mu_upper * (1 + 1e-12)
         if dl is not None:
             continue
         top = hi if np.isfinite(hi) else 10 * max(lo, w0, 1.0)
-        for mk in freqresp(a, np.r_[w0, lo + (top - lo) * rng.random(4)], method="direct"):
+        ws = np.r_[w0, lo + (top - lo) * rng.random(samples)]
+        for mk in freqresp(a, ws, method="direct"):
             for leaf in g:
                 mc = np.linalg.solve(np.eye(n) - mk * leaf.centre[None, :], mk)
                 assert check_lmi(mc * leaf.radius[None, :], leaf.d, leaf.g, 1.0)[1], (lo, hi)

@@ -231,7 +231,7 @@ def test_rank_one_whole_axis_lower_bound_is_exact(sharp, kinds):
 def _creeping_covering(monkeypatch, max_points):
     """cover_axis on scalings of bound 1 whose certified intervals are ±h·ω wide, h
     growing with the slack of the target (h = 0.2 (target - 1)): at the first target
-    (1.005, h = 1e-3) the covering creeps across [0.5, 0.6] (~50 frequencies)."""
+    (1.005, h = 1e-3) the covering creeps across [0.5, 0.6] (129 frequencies)."""
     import ifl_nb.mu.certificate as certificate
     from ifl_nb.mu.certificate import Scaling, cover_axis
 
