@@ -744,6 +744,16 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
     boxes = {"nodes": 0, "proofs": 0, "failed": 0, "rungs": 0, "fresh": 0}
     proofs: list = []  # BoxProofs so far (the nearest in ω of the same claim starts the next)
 
+    def attempt(w, claim, nodes, start=None):
+        """One box proof of ``claim`` at ``w``, counted; kept for later starts if proven."""
+        with blas_one_thread():
+            proof, res = box_proof(abcd, st, w, claim, tol, max_nodes=nodes, start=start)
+        boxes["nodes"] += res.nodes
+        if proof is not None:
+            boxes["proofs"] += 1
+            proofs.append(proof)
+        return proof, res
+
     def solve(w, level):
         bb, inf = ev(w, "cert")
         bb = bb[0]
@@ -758,22 +768,14 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
             start = (
                 min(near, key=lambda p: abs(np.log(max(p.omega, 1e-300)) - lw)) if near else None
             )
-            with blas_one_thread():
-                proof, res = box_proof(abcd, st, w, claim, tol, max_nodes=box, start=start)
-                boxes["nodes"] += res.nodes
-                inherited = start is not None and BOX_FRESH_BUDGET > 0
-                if proof is None and res.reason == "budget" and inherited:
-                    # an inherited partition grows from proof to proof (boxes split for
-                    # earlier frequencies stay split): a fresh search fits this frequency
-                    # (see BOX_FRESH_BUDGET)
-                    proof, res = box_proof(
-                        abcd, st, w, claim, tol, max_nodes=BOX_FRESH_BUDGET * box
-                    )
-                    boxes["nodes"] += res.nodes
-                    boxes["fresh"] += 1
+            proof, res = attempt(w, claim, box, start)
+            if proof is None and res.reason == "budget" and start is not None and BOX_FRESH_BUDGET:
+                # an inherited partition grows from proof to proof (boxes split for earlier
+                # frequencies stay split): a fresh search fits this frequency
+                # (see BOX_FRESH_BUDGET)
+                boxes["fresh"] += 1
+                proof, res = attempt(w, claim, BOX_FRESH_BUDGET * box)
             if proof is not None:
-                boxes["proofs"] += 1
-                proofs.append(proof)
                 return proof, bb
             if res.delta is None:
                 break
@@ -789,14 +791,9 @@ def _certify_axis(st, abcd, om, bnd, info, zero, ev, best, extra, tol, max_point
             # a failed proof would give this frequency's tile the D,G bound (several times
             # real μ near lightly damped modes): prove the rungs between the claim and it
             for k in range(1, BOX_RUNGS + 1):
-                rung = claim * (top / claim) ** (k / (BOX_RUNGS + 1))
-                with blas_one_thread():
-                    proof, res = box_proof(abcd, st, w, rung, tol, max_nodes=box)
-                boxes["nodes"] += res.nodes
+                proof, res = attempt(w, claim * (top / claim) ** (k / (BOX_RUNGS + 1)), box)
                 if proof is not None:
-                    boxes["proofs"] += 1
                     boxes["rungs"] += 1
-                    proofs.append(proof)
                     return proof, bb
                 if res.reason != "budget":
                     break
