@@ -672,6 +672,8 @@ def robust_stability(
         )
         if refine and not st.all_real and best.lo_v > 0:
             _refine_lower(ev, om, best, extra)
+        if refine and st.all_real and st.square and all(bk.size == 1 for bk in st.blocks):
+            _cover_lower(sys, st, ev, om, bnd, cov, best, extra, cert_tol)
         if cov.certified and box is not None:  # the covering's bound, below the D,G values
             best.up_v = cov.beta
         elif cov.certified:  # the bound is the covering's; its frequency stays the pointwise peak's
@@ -968,6 +970,15 @@ class _Extra:
         self.w.append(w)
         self.b.append(bounds)
 
+    def merge(self, w: float, bounds) -> None:
+        """Add a point, or tighten the bounds of the one already at ``w``."""
+        if w not in self.w:
+            self.add(w, bounds)
+            return
+        k = self.w.index(w)
+        old = np.asarray(self.b[k], float)
+        self.b[k] = np.array([min(old[0], bounds[0]), max(old[1], bounds[1])])
+
 
 class _Evaluator:
     """μ bounds at one frequency, warm started from the nearest frequency already solved.
@@ -1100,24 +1111,32 @@ def _slp_polish(sys, st, om, bnd, info, best: _Best) -> None:
     sensitivities), from the best Δ so far and from the vertex crossings
     (:func:`real_crossing`) of the grid's largest lower-bound maxima; each verified
     crossing at a smaller ‖Δ‖ is offered as a better lower bound."""
-    from .slp import exact_crossing, slp_crossing
-
-    res = Resolvent.of(sys)
     starts = []
     if best.lo_delta is not None and best.lo_v > 0 and best.lo_w > 0:
         starts.append((np.real(np.diag(np.asarray(best.lo_delta))) * best.lo_v, best.lo_w, None))
     for i in _local_maxima(bnd[:, 1], SLP_STARTS):
         if bnd[i, 1] > 0 and om[i] > 0 and info.delta[i] is not None:
-            starts.append((np.real(np.diag(np.asarray(info.delta[i]))) * bnd[i, 1], om[i], i))
+            starts.append((np.real(np.diag(np.asarray(info.delta[i]))) * bnd[i, 1], om[i], bnd[i, 1]))
+    _slp_from(sys, st, starts[:SLP_STARTS], best)
+
+
+def _slp_from(sys, st, starts, best: _Best) -> None:
+    """The sequential-LP crossing search from each start ``(q, ω, λ)``: ``q`` the real
+    diagonal of a destabilising direction scaled by its lower bound, ``λ`` that bound at the
+    fixed frequency ``ω`` (its vertex crossing, :func:`real_crossing`, is solved first), or
+    None for a Δ that is already a crossing at ``ω``."""
+    from .slp import exact_crossing, slp_crossing
+
+    res = Resolvent.of(sys)
     blk = [[-1, 0]] * st.n
     with blas_one_thread():
-        for q, w, i in starts[:SLP_STARTS]:
+        for q, w, lam0 in starts:
             top = np.abs(q).max() if np.all(np.isfinite(q)) else 0.0
             if top <= 0:
                 continue
             q, lam = q / top, 1.0 / top
-            if i is not None:  # a grid point's Δ: its vertex crossing first
-                lam, w, qq = real_crossing(sys, blk, np.diag(q).astype(complex), w, bnd[i, 1],
+            if lam0 is not None:  # a fixed-frequency Δ: its vertex crossing first
+                lam, w, qq = real_crossing(sys, blk, np.diag(q).astype(complex), w, lam0,
                                            resolvent=res)  # fmt: skip
                 if lam <= 0:
                     continue
@@ -1127,6 +1146,51 @@ def _slp_polish(sys, st, om, bnd, info, best: _Best) -> None:
                 continue
             out = slp_crossing(res, start)
             best.offer_lower(out.omega, out.lam, np.diag(out.q / out.lam), strict=True)
+
+
+#: after the covering of an all-real structure of scalars: the covering's (and grid's)
+#: largest upper-bound maxima above the lower bound that get a full-accuracy lower bound
+#: and a sequential-LP start (:func:`_cover_lower`)
+COVER_LOWER_PEAKS = 4
+
+
+def _cover_lower(sys, st, ev, om, bnd, cov, best: _Best, extra: _Extra, tol: float) -> None:
+    """Lower bounds where the covering found the upper bound high (all-real structures).
+
+    The covering solves its new frequencies for the upper bound only, and a grid's lower
+    bounds are at grid accuracy, whose D,G vectors start the fixed-frequency search worse
+    than a converged scaling's.  Measured on the four-CMG spacecraft's T11 (63 real pairs)
+    at 1347 rad/s, between the 14 points of notebook 04's grid: lower bound 0.273 at
+    accuracy 1e-3, 0.679 at 1e-7, above the analysis' 0.640 at 432.8 rad/s.  The
+    ``COVER_LOWER_PEAKS`` largest local maxima of the upper bound over every solved
+    frequency that exceed the lower bound by more than ``tol`` are solved at full accuracy
+    and their Δs start :func:`_slp_from`."""
+    new = [(w, bb) for w, bb in cov.new_points if w > 0 and np.isfinite(w)]
+    ws = np.r_[om, [w for w, _ in new]]
+    up = np.r_[bnd[:, 0], [bb[0] for _, bb in new]]
+    order = np.argsort(ws)
+    ws, up = ws[order], up[order]
+    ok = np.isfinite(up) & (ws > 0)
+    ws, up = ws[ok], up[ok]
+    if ws.size == 0:
+        return
+    peaks = [i for i in _local_maxima(up, 2 * COVER_LOWER_PEAKS) if up[i] > best.lo_v * (1 + tol)]
+    starts = []
+    for i in peaks[:COVER_LOWER_PEAKS]:
+        w = float(ws[i])
+        bb, inf = ev(w, "full")
+        lam = float(bb[0, 1])
+        # the point is already listed (grid or covering): keep one row, the tighter bounds
+        k = np.flatnonzero(om == w)
+        if k.size:
+            bnd[k[0], 0] = min(bnd[k[0], 0], bb[0, 0])
+            bnd[k[0], 1] = max(bnd[k[0], 1], lam)
+        else:
+            extra.merge(w, bb[0])
+        best.offer_lower(w, lam, inf.delta[0])
+        if lam > 0 and inf.delta[0] is not None:
+            starts.append((np.real(np.diag(np.asarray(inf.delta[0]))) * lam, w, lam))
+    _slp_from(sys, st, starts, best)
 
 
 def _crossing_search(sys, blk, st, om, bnd, info, best: _Best, ndirs: int) -> None:
