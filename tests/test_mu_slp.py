@@ -68,3 +68,32 @@ def test_robust_stability_lower_bound_beats_the_ray_referee(problem):
     assert abs(pole.real) < 1e-8 * max(1.0, r.critical_frequency)
     assert abs(pole.imag - r.critical_frequency) < 1e-8 * max(1.0, r.critical_frequency)
     assert np.max(np.abs(np.diag(np.asarray(r.delta)))) == pytest.approx(r.margin_upper)
+
+
+def test_the_covering_peaks_raise_the_lower_bound_of_a_coarse_grid(monkeypatch):
+    """16 real parameters (no vertex proofs) on an 8-point grid: the covering's
+    full-accuracy lower bounds at its upper-bound maxima start the sequential-LP search,
+    which finds a smaller destabilising Δ than the grid's starts, at another mode; the Δ
+    is verified on the closed loop written out independently (tests/referee.py)."""
+    import ifl_nb.mu.analysis as an
+
+    sys = random_modal_lft(16, 10, seed=2)
+    om = default_grid(sys, 8)
+    found = {}
+    for k in (0, an.COVER_LOWER_PEAKS):
+        monkeypatch.setattr(an, "COVER_LOWER_PEAKS", k)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            found[k] = robust_stability(sys, [[-1, 0]] * 16, om, certify=True)
+    off, on = found[0], found[an.COVER_LOWER_PEAKS]
+    assert on.axis_certified and off.axis_certified
+    assert on.mu_lower > off.mu_lower * 1.05
+    assert on.mu_lower <= on.mu_upper
+    delta = np.asarray(on.delta)
+    assert np.max(np.abs(np.diag(delta))) == pytest.approx(on.margin_upper, rel=1e-9)
+    pole = _pole_on_axis(sys, delta, on.critical_frequency)
+    assert abs(pole.real) < 1e-8 and pole.imag == pytest.approx(on.critical_frequency, rel=1e-8)
+    # just inside its scale the loop is stable: the crossing is the first one on that ray
+    assert alpha(sys, np.diag(delta) * (1 - 1e-3)) < 0 <= alpha(sys, np.diag(delta) * (1 + 1e-3))
+    # one row per frequency: the re-solved peaks do not duplicate their points
+    assert np.unique(on.omega).size == on.omega.size

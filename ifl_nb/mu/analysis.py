@@ -1116,7 +1116,8 @@ def _slp_polish(sys, st, om, bnd, info, best: _Best) -> None:
         starts.append((np.real(np.diag(np.asarray(best.lo_delta))) * best.lo_v, best.lo_w, None))
     for i in _local_maxima(bnd[:, 1], SLP_STARTS):
         if bnd[i, 1] > 0 and om[i] > 0 and info.delta[i] is not None:
-            starts.append((np.real(np.diag(np.asarray(info.delta[i]))) * bnd[i, 1], om[i], bnd[i, 1]))
+            q = np.real(np.diag(np.asarray(info.delta[i]))) * bnd[i, 1]
+            starts.append((q, om[i], bnd[i, 1]))
     _slp_from(sys, st, starts[:SLP_STARTS], best)
 
 
