@@ -90,6 +90,21 @@ def plot_mu(
         (line,) = ax.plot(w, b[:, 0], "-", lw=1.6, label=f"{label} upper")
         if np.any(np.isfinite(b[:, 1])):
             ax.plot(w, b[:, 1], "--", lw=1.2, color=line.get_color(), label=f"{short} lower")
+        # the lower bound of a frequency-free search (robust_stability) is a destabilising Δ
+        # at its own frequency, often between the evaluated points: marked there
+        lo_v = getattr(obj, "mu_lower", None)
+        lo_w = getattr(obj, "critical_frequency", None)
+        if lo_v is not None and lo_w is not None and lo_v > 0 and 0 < lo_w < np.inf:
+            ax.plot(
+                [lo_w],
+                [lo_v],
+                "x",
+                ms=7,
+                mew=1.5,
+                color=line.get_color(),
+                label=f"{short} destabilising Δ: μ ≥ {lo_v:.4g} at {lo_w:.4g} rad/s",
+                gid=f"critical:{short}",
+            )
         if mark_peak and np.any(np.isfinite(b[:, 0])):
             k = int(np.nanargmax(b[:, 0]))
             # the peak over the whole axis: ω = 0 (drawn at the left edge) when it is higher

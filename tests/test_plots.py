@@ -142,3 +142,26 @@ def test_bode_and_time_grid(tmp_path):
     assert [ax.get_title() for ax in fig.axes if ax.get_visible()] == ["b", "a"]
     np.testing.assert_allclose(fig.axes[0].get_lines()[1].get_ydata(), r2["b"])
     _png_ok(fig, tmp_path, "time.png")
+
+
+@pytest.mark.parametrize("where", [1.5, 0.0, np.inf])
+def test_plot_mu_marks_the_destabilising_delta_at_its_own_frequency(where):
+    """A frequency-free lower bound (robust_stability's) sits between the evaluated points
+    (the CMG spacecraft's at 1344 rad/s, between 549 and 1440): it is marked there with
+    its value in the legend; at ω = 0 (in the label already) or ω = ∞ it is not drawn."""
+
+    class R:
+        omega = np.array([1.0, 2.0, 3.0])
+        bounds = np.array([[0.5, 0.4], [0.8, 0.3], [0.6, 0.1]])
+        mu_lower = 0.75
+        critical_frequency = where
+
+    fig = plot_mu({"real Δ": R()})
+    marks = _by_gid(fig, "critical:real Δ")
+    if not 0 < where < np.inf:
+        assert marks == []
+        return
+    (mark,) = marks
+    assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (1.5, 0.75)
+    texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "real Δ destabilising Δ: μ ≥ 0.75 at 1.5 rad/s" in texts
