@@ -1175,6 +1175,13 @@ def _cover_lower(sys, st, ev, om, bnd, cov, best: _Best, extra: _Extra, tol: flo
     ws, up = ws[ok], up[ok]
     if ws.size == 0:
         return
+    iv = np.asarray(cov.intervals, float).reshape(-1, 3)
+    if len(iv):
+        # where a tile proves less than the point's own D,G bound (vertex or box proofs),
+        # the tile's bound is the one to beat
+        k = np.clip(np.searchsorted(iv[:, 0], ws, side="right") - 1, 0, len(iv) - 1)
+        inside = (iv[k, 0] <= ws) & (ws <= iv[k, 1])
+        up = np.where(inside, np.minimum(up, iv[k, 2]), up)
     peaks = [i for i in _local_maxima(up, 2 * COVER_LOWER_PEAKS) if up[i] > best.lo_v * (1 + tol)]
     starts = []
     for i in peaks[:COVER_LOWER_PEAKS]:
