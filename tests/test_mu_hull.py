@@ -12,6 +12,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from cases import lifting_body_pitch_cut
@@ -189,3 +191,27 @@ def test_the_lifting_body_two_parameter_cut_is_certified_by_vertex_proofs():
     # (the covering aims at the lower bound × (1 + cert_tol): the width is cert_tol)
     assert r.margin_upper / r.margin_lower - 1 <= 0.01 * (1 + 1e-9)
     assert abs(r.closed_loop_pole.real) < 1e-6
+
+
+@pytest.mark.parametrize("n", [1, 3, 6, 9])
+def test_sub_box_vertex_values_by_the_transform_equal_the_determinants(n):
+    """The vertex values of any sub-box, from the coefficients of det(I - M diag(δ)) (one
+    transform of the whole box's vertex values), equal the determinants computed directly
+    (tests/referee.py); the rounding bound returned covers the difference; the Hadamard
+    bounds equal the column-norm products of the vertex matrices."""
+    from ifl_nb.mu.hull import _Multiaffine
+
+    rng = np.random.default_rng(n)
+    m = rng.standard_normal((n, n)) + 1j * rng.standard_normal((n, n))
+    big = rng.uniform(0.5, 2.0, n)
+    poly = _Multiaffine(m, big)
+    c = rng.uniform(-0.4, 0.4, (7, n)) * big
+    r = np.minimum(rng.uniform(0.01, 0.6, (7, n)) * big, big - np.abs(c))
+    f, scale, err = poly.values(c, r)
+    for k in range(len(c)):
+        ref = vertex_values(m, c[k], r[k])
+        assert np.abs(f[k] - ref).max() <= err[k] + 1e-13 * np.abs(ref).max()
+        assert np.abs(f[k] - ref).max() <= 1e-12 * np.abs(ref).max()
+        v = c[k] + r[k] * np.array(list(itertools.product((-1.0, 1.0), repeat=n)))
+        cols = np.linalg.norm(np.eye(n)[None] - m[None] * v[:, None, :], axis=1)
+        np.testing.assert_allclose(scale[k], np.prod(cols, axis=1), rtol=1e-12)

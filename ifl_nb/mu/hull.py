@@ -111,6 +111,82 @@ def hadamard(mats: np.ndarray) -> np.ndarray:
     return np.prod(np.linalg.norm(mats, axis=-2), axis=-1)
 
 
+def _butterfly(a: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
+    """Apply, along each of the last n axes of ``a`` (length 2), ``(g0, g1) -> (g0 +
+    lo_i g1, g0 + hi_i g1)``; ``lo``, ``hi`` of shape (k, n) broadcast over a leading axis."""
+    n = lo.shape[-1]
+    lead = a.ndim - n
+    for i in range(n):
+        ax = lead + i
+        g0 = np.take(a, 0, axis=ax)
+        g1 = np.take(a, 1, axis=ax)
+        shape = (lo.shape[0],) + (1,) * (n - 1)
+        a = np.stack([g0 + lo[:, i].reshape(shape) * g1, g0 + hi[:, i].reshape(shape) * g1], ax)
+    return a
+
+
+class _Multiaffine:
+    """``f(δ) = det(I - M diag(δ))`` on the box ``|δ_i| ≤ R_i`` as a polynomial affine in
+    each ``t_i = δ_i / R_i``: its 2ⁿ coefficients from the box's vertex values (a
+    Walsh-Hadamard transform), so that the vertex values of any sub-box are one O(n 2ⁿ)
+    transform instead of 2ⁿ determinants.
+
+    Rounding: the vertex values of the whole box come from LU (error about ``n·eps`` times
+    their Hadamard bounds); the coefficients inherit at most the sum of those errors, and
+    each evaluation adds at most ``2n·eps`` times the same transform applied to
+    ``|coefficients|`` and ``|t|``.  :meth:`values` returns that bound with the values; a
+    vertex value below it (or below ``DET_FLOOR`` times its own Hadamard bound) has an
+    unknown angle and fails its box (:func:`arc_gap`).
+    """
+
+    def __init__(self, m: np.ndarray, radius: np.ndarray):
+        n = m.shape[0]
+        self.n, self.m, self.radius = n, m, np.asarray(radius, float)
+        s = vertex_signs(n)
+        f0 = np.empty(len(s), complex)
+        h0 = np.empty(len(s))
+        step = max(1, 2**18 // (n * n))  # vertex matrices of one chunk within ~4 MB
+        for k in range(0, len(s), step):
+            mats = np.eye(n) - m[None] * (self.radius * s[k : k + step])[:, None, :]
+            f0[k : k + step] = np.linalg.det(mats)
+            h0[k : k + step] = hadamard(mats)
+        eps = np.finfo(float).eps
+        self.coef = self._to_coefficients(f0.reshape((2,) * n))
+        self.abs_coef = np.abs(self.coef)
+        self.err0 = float(np.sum(n * eps * h0 + 2 * n * eps * np.abs(f0)))
+        # column norms of I - M diag(δ): ‖e_i - δ_i m_i‖² = 1 - 2 Re(m_ii) δ_i + ‖m_i‖² δ_i²
+        self.mii = np.real(np.diag(m))
+        self.mcol = np.sum(np.abs(m) ** 2, axis=0)
+
+    @staticmethod
+    def _to_coefficients(f: np.ndarray) -> np.ndarray:
+        """Per axis ``(f(t_i = -1), f(t_i = +1)) -> (g0, g1)`` with ``f = g0 + t_i g1``."""
+        for ax in range(f.ndim):
+            lo = np.take(f, 0, axis=ax)  # t_i = -1
+            hi = np.take(f, 1, axis=ax)  # t_i = +1
+            f = np.stack([0.5 * (hi + lo), 0.5 * (hi - lo)], ax)
+        return f
+
+    def values(self, centres: np.ndarray, radii: np.ndarray):
+        """Vertex values of the boxes ``centres ± radii`` (units of δ, inside the box),
+        shape (k, 2ⁿ) in the order of :func:`vertex_signs`, their Hadamard bounds and the
+        rounding bound of each box (k,)."""
+        n = self.n
+        k = centres.shape[0]
+        lo = (centres - radii) / self.radius
+        hi = (centres + radii) / self.radius
+        full = np.broadcast_to(self.coef, (k,) + self.coef.shape)
+        f = _butterfly(full, lo, hi).reshape(k, -1)
+        alo, ahi = np.abs(lo), np.abs(hi)
+        absf = _butterfly(np.broadcast_to(self.abs_coef, full.shape), alo, ahi).reshape(k, -1)
+        eps = np.finfo(float).eps
+        err = self.err0 + 2 * n * eps * absf.max(axis=1)
+        v = centres[:, None, :] + radii[:, None, :] * vertex_signs(n)[None]
+        col = 1.0 - 2.0 * self.mii * v + self.mcol * v**2
+        scale = np.prod(np.sqrt(np.maximum(col, 0.0)), axis=-1)
+        return f, scale, err
+
+
 @dataclass
 class HullResult:
     """Result of :func:`hull_prove` at one frequency.
@@ -138,7 +214,9 @@ class HullResult:
     unstable: np.ndarray | None = None
 
 
-def hull_prove(m: np.ndarray, beta: float, *, max_nodes: int | None = None) -> HullResult:
+def hull_prove(
+    m: np.ndarray, beta: float, *, max_nodes: int | None = None, poly=None
+) -> HullResult:
     """Prove ``μ(M) < beta`` for ``n`` real scalar blocks by vertex zero exclusion.
 
     Parameters
@@ -150,6 +228,9 @@ def hull_prove(m: np.ndarray, beta: float, *, max_nodes: int | None = None) -> H
     max_nodes : int, optional
         Budget of boxes examined (default ``HULL_WORK / 2ⁿ``, from 16 to
         ``HULL_NODES_MAX``).
+    poly : _Multiaffine, optional
+        ``det(I - M diag(δ))`` on the box ``|δ_i| ≤ 1/beta`` (built when not given): every
+        box's vertex values come from it by one transform.
 
     Returns
     -------
@@ -165,10 +246,12 @@ def hull_prove(m: np.ndarray, beta: float, *, max_nodes: int | None = None) -> H
     if max_nodes is None:
         max_nodes = min(HULL_NODES_MAX, max(16, HULL_WORK // len(s)))
     stack = [(np.zeros(n), np.full(n, 1.0 / beta))]
+    if poly is None or not np.array_equal(poly.radius, stack[0][1]):
+        poly = _Multiaffine(m, stack[0][1])
     leaves_c, leaves_r = [], []
     nodes = 0
-    # (one chunk's vertex matrices within ~64 MB)
-    chunk = max(1, min(HULL_CHUNK, 2**22 // (len(s) * n * n)))
+    # (one chunk's vertex values and their transforms within ~64 MB)
+    chunk = max(1, min(HULL_CHUNK, 2**21 // len(s)))
     while stack:
         take = min(chunk, len(stack), max_nodes - nodes)
         if take <= 0:
@@ -178,9 +261,10 @@ def hull_prove(m: np.ndarray, beta: float, *, max_nodes: int | None = None) -> H
         nodes += take
         c = np.array([b[0] for b in batch])
         r = np.array([b[1] for b in batch])
-        mats = _vertex_matrices(m, c, r)
-        f = np.linalg.det(mats)
-        ok = arc_gap(f, hadamard(mats)) > np.pi + ARC_MARGIN
+        f, scale, err = poly.values(c, r)
+        # a value below the transform's rounding bound has an unknown angle: zero
+        scale = np.maximum(scale, err[:, None] / DET_FLOOR)
+        ok = arc_gap(f, scale) > np.pi + ARC_MARGIN
         for k in np.nonzero(ok)[0]:
             leaves_c.append(c[k])
             leaves_r.append(r[k])
@@ -212,33 +296,41 @@ class _BoxAngles:
 
 
 def _box_angles(
-    abcd, m0, omega: float, common: float, centre, radius
+    abcd, m0, omega: float, common: float, centre, radius, poly=None
 ) -> _BoxAngles | np.ndarray | None:
     """The vertex angles of one box from its vertex closed loops; the vertex (an array of
     δ) when its loop is not stable; None when ``I - D V`` is singular or the angles
     disagree with the determinants."""
     a, b, c, d = abcd[:4]
-    n = d.shape[0]
+    n, ns = d.shape[0], a.shape[0]
     s = vertex_signs(n)
     verts = centre[None, :] + radius[None, :] * s
     kappa = np.empty(len(verts))
-    lam = []
-    for k, v in enumerate(verts):
-        idv = np.eye(n) - d * v[None, :]
-        kappa[k] = np.linalg.det(idv)
-        if not np.isfinite(kappa[k]) or kappa[k] == 0.0:
+    lam = np.empty((len(verts), ns), complex)
+    step = max(1, 2**19 // max(1, ns * ns + n * n))  # vertex loops of one chunk ~8 MB
+    for k0 in range(0, len(verts), step):
+        v = verts[k0 : k0 + step]
+        idv = np.eye(n)[None] - d[None] * v[:, None, :]
+        kap = np.linalg.det(idv)
+        if not np.all(np.isfinite(kap)) or np.any(kap == 0.0):
             return None
-        av = a + (b * v[None, :]) @ np.linalg.solve(idv, c)
-        ev = np.linalg.eigvals(av) if av.shape[0] else np.zeros(0, complex)
-        if ev.size and not np.all(ev.real < 0):
-            return v
-        lam.append(ev)
-    lam = np.array(lam).reshape(len(verts), -1)
+        kappa[k0 : k0 + step] = kap
+        if not ns:
+            continue
+        x = np.linalg.solve(idv, np.broadcast_to(c, (len(v),) + c.shape))
+        ev = np.linalg.eigvals(a[None] + (b[None] * v[:, None, :]) @ x)
+        bad = np.flatnonzero(~np.all(ev.real < 0, axis=1))
+        if bad.size:
+            return v[bad[0]]
+        lam[k0 : k0 + step] = ev
     re, im = -lam.real, lam.imag
     const = np.where(kappa < 0, np.pi, 0.0)
     ang = _BoxAngles(const, re, im)
     # a check against the determinants themselves (``common``: the angle of det(jωI - A))
-    f = vertex_values(m0, centre[None, :], radius[None, :])[0]
+    if poly is not None:
+        f = poly.values(centre[None, :], radius[None, :])[0][0]
+    else:
+        f = vertex_values(m0, centre[None, :], radius[None, :])[0]
     diff = np.angle(np.exp(1j * (ang.at(omega) - common - np.angle(f))))
     if not np.all(np.abs(diff) < ANGLE_CHECK):
         return None
@@ -355,14 +447,15 @@ def hull_proof(
 
     a, b, c, d = (np.asarray(x) for x in abcd[:4])
     m0 = freqresp((a, b, c, d), [omega], method="direct")[0]
-    res = hull_prove(m0, claim, max_nodes=max_nodes)
+    poly = _Multiaffine(np.asarray(m0, complex), np.full(d.shape[0], 1.0 / claim))
+    res = hull_prove(m0, claim, max_nodes=max_nodes, poly=poly)
     if not res.proven:
         return None, res
     ev0 = np.linalg.eigvals(a) if a.shape[0] else np.zeros(0, complex)
     common = float(np.arctan((omega - ev0.imag) / -ev0.real).sum()) if ev0.size else 0.0
     angs = []
     for cen, rad in zip(res.centres, res.radii, strict=True):
-        g = _box_angles((a, b, c, d), m0, omega, common, cen, rad)
+        g = _box_angles((a, b, c, d), m0, omega, common, cen, rad, poly)
         if isinstance(g, np.ndarray):
             res.unstable = g
             return None, res
