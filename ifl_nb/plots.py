@@ -102,7 +102,7 @@ def plot_mu(
                 ms=7,
                 mew=1.5,
                 color=line.get_color(),
-                label=f"{short} destabilising Δ: μ ≥ {lo_v:.4g} at {lo_w:.4g} rad/s",
+                label=f"{short}: destabilising Δ, μ ≥ {lo_v:.4g} at {lo_w:.4g} rad/s",
                 gid=f"critical:{short}",
             )
         if mark_peak and np.any(np.isfinite(b[:, 0])):

@@ -164,4 +164,4 @@ def test_plot_mu_marks_the_destabilising_delta_at_its_own_frequency(where):
     (mark,) = marks
     assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (1.5, 0.75)
     texts = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
-    assert "real Δ destabilising Δ: μ ≥ 0.75 at 1.5 rad/s" in texts
+    assert "real Δ: destabilising Δ, μ ≥ 0.75 at 1.5 rad/s" in texts

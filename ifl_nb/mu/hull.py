@@ -133,8 +133,9 @@ class _Multiaffine:
 
     Rounding: the vertex values of the whole box come from LU (error about ``n·eps`` times
     their Hadamard bounds); the coefficients inherit at most the sum of those errors, and
-    each evaluation adds at most ``2n·eps`` times the same transform applied to
-    ``|coefficients|`` and ``|t|``.  :meth:`values` returns that bound with the values; a
+    each evaluation adds at most ``4n·eps`` times the same transform applied to
+    ``|coefficients|`` and ``|t|`` (n complex multiply-adds, the rounding of ``t`` itself
+    included).  :meth:`values` returns that bound with the values; a
     vertex value below it (or below ``DET_FLOOR`` times its own Hadamard bound) has an
     unknown angle and fails its box (:func:`arc_gap`).
     """
@@ -180,7 +181,7 @@ class _Multiaffine:
         alo, ahi = np.abs(lo), np.abs(hi)
         absf = _butterfly(np.broadcast_to(self.abs_coef, full.shape), alo, ahi).reshape(k, -1)
         eps = np.finfo(float).eps
-        err = self.err0 + 2 * n * eps * absf.max(axis=1)
+        err = self.err0 + 4 * n * eps * absf.max(axis=1)
         v = centres[:, None, :] + radii[:, None, :] * vertex_signs(n)[None]
         col = 1.0 - 2.0 * self.mii * v + self.mcol * v**2
         scale = np.prod(np.sqrt(np.maximum(col, 0.0)), axis=-1)
