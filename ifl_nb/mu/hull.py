@@ -31,7 +31,6 @@ box cannot be proven.
 
 from __future__ import annotations
 
-import itertools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -61,8 +60,10 @@ DET_FLOOR = 1e-8
 
 
 def vertex_signs(n: int) -> np.ndarray:
-    """The ``2ⁿ × n`` sign patterns of the vertices of an n-box."""
-    return np.array(list(itertools.product((-1.0, 1.0), repeat=n)))
+    """The ``2ⁿ × n`` sign patterns of the vertices of an n-box, in the order of
+    ``itertools.product((-1, 1), repeat=n)`` (the first coordinate varies slowest)."""
+    bits = (np.arange(2**n)[:, None] >> np.arange(n - 1, -1, -1)[None, :]) & 1
+    return 2.0 * bits - 1.0
 
 
 def _vertex_matrices(m: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
@@ -143,7 +144,7 @@ class _Multiaffine:
     def __init__(self, m: np.ndarray, radius: np.ndarray):
         n = m.shape[0]
         self.n, self.m, self.radius = n, m, np.asarray(radius, float)
-        s = vertex_signs(n)
+        self.signs = s = vertex_signs(n)
         f0 = np.empty(len(s), complex)
         h0 = np.empty(len(s))
         step = max(1, 2**18 // (n * n))  # vertex matrices of one chunk within ~4 MB
@@ -182,7 +183,7 @@ class _Multiaffine:
         absf = _butterfly(np.broadcast_to(self.abs_coef, full.shape), alo, ahi).reshape(k, -1)
         eps = np.finfo(float).eps
         err = self.err0 + 4 * n * eps * absf.max(axis=1)
-        v = centres[:, None, :] + radii[:, None, :] * vertex_signs(n)[None]
+        v = centres[:, None, :] + radii[:, None, :] * self.signs[None]
         col = 1.0 - 2.0 * self.mii * v + self.mcol * v**2
         scale = np.prod(np.sqrt(np.maximum(col, 0.0)), axis=-1)
         return f, scale, err
