@@ -66,11 +66,15 @@ def vertex_signs(n: int) -> np.ndarray:
     return 2.0 * bits - 1.0
 
 
+def _matrices_at(m: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``I - M diag(v)`` for every row ``v`` of ``v`` (any leading shape)."""
+    return np.eye(m.shape[0]) - m * v[..., None, :]
+
+
 def _vertex_matrices(m: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
     """``I - M diag(v)`` at every vertex of each box, shape ``(k, 2ⁿ, n, n)``."""
     n = m.shape[0]
-    v = centres[:, None, :] + radii[:, None, :] * vertex_signs(n)[None]
-    return np.eye(n) - m[None, None] * v[..., None, :]
+    return _matrices_at(m, centres[:, None, :] + radii[:, None, :] * vertex_signs(n)[None])
 
 
 def vertex_values(m: np.ndarray, centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
@@ -143,13 +147,13 @@ class _Multiaffine:
 
     def __init__(self, m: np.ndarray, radius: np.ndarray):
         n = m.shape[0]
-        self.n, self.m, self.radius = n, m, np.asarray(radius, float)
+        self.n, self.radius = n, np.asarray(radius, float)
         self.signs = s = vertex_signs(n)
         f0 = np.empty(len(s), complex)
         h0 = np.empty(len(s))
         step = max(1, 2**18 // (n * n))  # vertex matrices of one chunk within ~4 MB
         for k in range(0, len(s), step):
-            mats = np.eye(n) - m[None] * (self.radius * s[k : k + step])[:, None, :]
+            mats = _matrices_at(m, self.radius * s[k : k + step])
             f0[k : k + step] = np.linalg.det(mats)
             h0[k : k + step] = hadamard(mats)
         eps = np.finfo(float).eps
@@ -298,11 +302,11 @@ class _BoxAngles:
 
 
 def _box_angles(
-    abcd, m0, omega: float, common: float, centre, radius, poly=None
+    abcd, poly: _Multiaffine, omega: float, common: float, centre, radius
 ) -> _BoxAngles | np.ndarray | None:
     """The vertex angles of one box from its vertex closed loops; the vertex (an array of
     δ) when its loop is not stable; None when ``I - D V`` is singular or the angles
-    disagree with the determinants."""
+    disagree with the vertex values of ``det(I - M(jω) V)`` (from ``poly``)."""
     a, b, c, d = abcd[:4]
     n, ns = d.shape[0], a.shape[0]
     s = vertex_signs(n)
@@ -329,10 +333,7 @@ def _box_angles(
     const = np.where(kappa < 0, np.pi, 0.0)
     ang = _BoxAngles(const, re, im)
     # a check against the determinants themselves (``common``: the angle of det(jωI - A))
-    if poly is not None:
-        f = poly.values(centre[None, :], radius[None, :])[0][0]
-    else:
-        f = vertex_values(m0, centre[None, :], radius[None, :])[0]
+    f = poly.values(centre[None, :], radius[None, :])[0][0]
     diff = np.angle(np.exp(1j * (ang.at(omega) - common - np.angle(f))))
     if not np.all(np.abs(diff) < ANGLE_CHECK):
         return None
@@ -457,7 +458,7 @@ def hull_proof(
     common = float(np.arctan((omega - ev0.imag) / -ev0.real).sum()) if ev0.size else 0.0
     angs = []
     for cen, rad in zip(res.centres, res.radii, strict=True):
-        g = _box_angles((a, b, c, d), m0, omega, common, cen, rad, poly)
+        g = _box_angles((a, b, c, d), poly, omega, common, cen, rad)
         if isinstance(g, np.ndarray):
             res.unstable = g
             return None, res
